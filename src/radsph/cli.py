@@ -64,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
 
             return plot_command(args)
         if args.command == "validate":
-            from radsph.validation_runner import validate_command
+            from radsph.validation.runner import validate_command
 
             return validate_command(args)
         if args.command == "bench":

@@ -201,3 +201,21 @@ class ParticleState:
 
     def particle_array_names(self) -> list[str]:
         return [f.name for f in fields(self) if f.name in {a[0] for a in PARTICLE_ARRAYS}]
+
+
+@dataclass
+class NodeState:
+    """Kinematics of every model node (rows of ``Model.node_xyz``), for the nodes that are
+    not SPH particles: wall shells, rigid-body main nodes, surface nodes of /SPH/INOUT.
+
+    Particle nodes also have a row here, but their motion lives in ``ParticleState``;
+    ``particle_row[k]`` is the particle row of node ``k`` (-1 for other nodes), kept
+    up to date at every re-sort by the cycle.
+    """
+
+    x: np.ndarray          # (n_nodes, 3) current position
+    v: np.ndarray          # (n_nodes, 3) velocity v^{n-1/2}
+    a: np.ndarray          # (n_nodes, 3) force, then acceleration
+    mass: np.ndarray       # (n_nodes,) lumped mass (0 for massless wall nodes)
+    x0: np.ndarray         # (n_nodes, 3) starter position
+    particle_row: np.ndarray  # (n_nodes,) int64
