@@ -1,0 +1,358 @@
+"""The explicit cycle: the one place that orders a step (radioss_sph_inout.md 2.3, 3.12,
+radioss_walls_outputs.md sec. 0), and the ``radsph run`` entry point.
+
+One cycle, from t^n to t^{n+1}:
+
+ 1. DT1 = DT2 of the previous cycle.
+ 2. Inlets: zone velocities, flux accumulation, injection (``InOutSet.begin_cycle``).
+ 3. Re-sort test and neighbour search (forced at t = 0 and after an injection),
+    ghost particles of /SPHBCS planes, true-neighbour classification.
+ 4. Outlets, frontiers, control sections: zones, crossings, deactivation.
+ 5. Kernel correction.
+ 6. Density (continuity), then the outlet density copy.
+ 7. Material law and EOS, then the outlet / frontier pressure; ghost stresses mirrored.
+ 8. Internal forces (+ meshed-wall contact forces).
+ 9. Smoothing-length update; new time step DT2, DT12 = (DT1 + DT2)/2.
+10. Conservative smoothing (on forces), a = F/m.
+11. Gravity, /BCS, /IMPVEL, /RWALL, rigid bodies.
+12. Inlet/outlet velocity imposition, once, after the loads and walls, so that the
+    imposed inlet velocity is the end-of-cycle velocity (decisions.md 2).
+13. Flux filter, energies, accounting, outputs at t^n.
+14. t += DT2, v += a DT12, x += v DT2.
+"""
+
+from __future__ import annotations
+
+import os
+import time as wallclock
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from radsph.errors import EXIT_OK, EXIT_SOLVER_STOP, SolverStop
+from radsph.model import Model
+from radsph.state import NodeState, ParticleState
+
+
+@dataclass
+class EnergyBalance:
+    """Energies as the Radioss listing prints them [work energy units]."""
+
+    internal: float = 0.0
+    kinetic: float = 0.0
+    external_work: float = 0.0
+    total: float = 0.0
+    e0: float = 0.0
+    error: float = 0.0  # E / (E0 + Wext) - 1
+    total_mass: float = 0.0
+    mass_error: float = 0.0
+
+
+@dataclass
+class Accounting:
+    """Particle and mass accounting: active + reserve = total, M_active = M0 + in - out."""
+
+    n_active: int = 0
+    n_reserve: int = 0
+    n_total: int = 0
+    m_active: float = 0.0
+    m_initial: float = 0.0
+    m_injected: float = 0.0
+    m_exited: float = 0.0
+    n_injected: int = 0
+    n_exited: int = 0
+
+    def holds(self, rtol: float = 1e-12) -> bool:
+        m_expected = self.m_initial + self.m_injected - self.m_exited
+        scale = max(abs(self.m_initial) + abs(self.m_injected), 1e-300)
+        return (self.n_active + self.n_reserve == self.n_total
+                and abs(self.m_active - m_expected) <= rtol * scale * 10)
+
+
+@dataclass
+class RunResult:
+    """What ``radsph.run`` returns: status, final state and time histories."""
+
+    status: int
+    reason: str
+    model: Model
+    state: ParticleState
+    nodes: NodeState
+    out_dir: Path
+    th: dict[str, np.ndarray] = field(default_factory=dict)
+    cycles: int = 0
+    time: float = 0.0
+    wall_time: float = 0.0
+    n_particles: int = 0
+
+    @property
+    def particle_steps_per_second(self) -> float:
+        return self.n_particles * self.cycles / max(self.wall_time, 1e-12)
+
+
+class Simulation:
+    """A model and its state, advanced cycle by cycle in Radioss order."""
+
+    def __init__(self, model: Model, out_dir: str | Path | None = None,
+                 write_outputs: bool = True, progress: bool = True):
+        from radsph.boundaries.inout import InOutSet
+        from radsph.boundaries.walls.bcs import build_fixed_directions
+        from radsph.boundaries.walls.impvel import build_imposed_velocities
+        from radsph.boundaries.walls.rwall import build_rigid_walls
+        from radsph.loads import build_gravities
+        from radsph.physics.backend import CpuBackend
+        from radsph.physics.ghosts import SymmetryPlanes
+        from radsph.state_builder import build_state
+
+        self.model = model
+        self.state, self.nodes = build_state(model)
+        self.planes = SymmetryPlanes.from_model(model)
+        self.backend = CpuBackend(self.state, model.sphglo, self.planes)
+        self.inout = InOutSet(model, self.state, self.nodes)
+        self.gravities = build_gravities(model)
+        self.fixed = build_fixed_directions(model)
+        self.impvels = build_imposed_velocities(model)
+        self.rwalls = build_rigid_walls(model)
+        self.walls = self.rwalls
+        self.time = 0.0
+        self.cycle = 0
+        self.dt = 0.0
+        self.dt1 = 0.0
+        self.dt_kind = "SPCEL"
+        self.dt_id = 0
+        self.energy = EnergyBalance()
+        self.accounting = Accounting()
+        self.work_loads = 0.0  # gravity, /IMPVEL, /RWALL work
+        eng = model.engine
+        self.dtfac = eng.sph_DTFAC if eng.sph_DTFAC > 0 else (eng.DTFAC or 0.9)
+        self.dtmin = eng.sph_DTMIN if eng.sph_DTMIN > 0 else eng.DTMIN
+        self.m_initial = float(np.sum(self.state.mass[self.state.active == 1]))
+        self.n_total = self.state.n
+        self.timers: dict[str, float] = {}
+        self.outputs = None
+        if write_outputs:
+            from radsph.output import Outputs
+
+            deck = Path(model.path)
+            root = deck.stem[:-5] if deck.stem.endswith("_0000") else deck.stem
+            self.out_dir = Path(out_dir) if out_dir else deck.parent
+            self.out_dir.mkdir(parents=True, exist_ok=True)
+            self.outputs = Outputs(model, self.out_dir, root)
+            self.outputs.progress_enabled = progress
+        else:
+            self.out_dir = Path(out_dir) if out_dir else Path(model.path).parent
+
+    # ------------------------------------------------------------------ one cycle
+
+    def _timed(self, name: str, t0: float) -> float:
+        t1 = wallclock.perf_counter()
+        self.timers[name] = self.timers.get(name, 0.0) + (t1 - t0)
+        return t1
+
+    def step(self) -> None:
+        """Advance one cycle from t^n to t^{n+1} (module docstring, steps 1-14)."""
+        s, nodes, be, io = self.state, self.nodes, self.backend, self.inout
+        t = self.time
+        dt1 = self.dt1
+        tic = wallclock.perf_counter()
+
+        injected = io.begin_cycle(s, nodes, t, dt1)
+        tic = self._timed("inout", tic)
+        if self.cycle == 0 or injected or be.need_resort(s):
+            be.resort(s)
+            self._refresh_node_rows()
+        else:
+            be.update_ghosts(s)
+        be.classify(s)
+        tic = self._timed("neighbours", tic)
+        io.after_neighbours(s, nodes, t, dt1)
+        tic = self._timed("inout", tic)
+        be.correction(s)
+        tic = self._timed("correction", tic)
+        be.density(s, dt1)
+        io.after_density(s, dt1)
+        tic = self._timed("density", tic)
+        be.material(s, dt1)
+        io.after_material(s, t, dt1)
+        be.mirror_ghost_stress(s)
+        tic = self._timed("material", tic)
+        be.forces(s)
+        nodes.a[:] = 0.0
+        be.smoothing_length(s, dt1)
+        tic = self._timed("forces", tic)
+
+        dt2, row = be.time_step(s, self.dtfac)
+        self.dt_kind, self.dt_id = "SPCEL", int(s.node_id[row]) if row >= 0 else 0
+        if not np.isfinite(dt2) or dt2 <= 0:
+            raise SolverStop("no valid time step (NaN or zero)", t, self.cycle,
+                             [f"particle ID {self.dt_id}"])
+        if dt2 <= self.dtmin:
+            raise SolverStop(f"TIME STEP {dt2:.4g} LESS OR EQUAL DTMIN {self.dtmin:.4g}"
+                             f" FOR SPH PARTICLE ID={self.dt_id}", t, self.cycle)
+        dt12 = 0.5 * (dt1 + dt2)
+        be.conservative_smoothing(s, dt12)
+        act = s.active == 1
+        s.a[act] /= s.mass[act, None]
+        s.a[~act] = 0.0
+        tic = self._timed("forces", tic)
+
+        self._kinematics(t, dt1, dt2, dt12)
+        tic = self._timed("kinematics", tic)
+        io.impose_velocity(s, t, dt2, dt12)
+        io.measure(s, dt2)
+        tic = self._timed("inout", tic)
+
+        self.dt = dt2
+        self._balance(dt1)
+        if self.outputs is not None:
+            self.outputs.after_cycle(self)
+        tic = self._timed("output", tic)
+
+        # integration
+        s.v[act] += s.a[act] * dt12
+        s.x[act] += s.v[act] * dt2
+        moving = nodes.particle_row < 0
+        nodes.v[moving] += nodes.a[moving] * dt12
+        nodes.x[moving] += nodes.v[moving] * dt2
+        if self.gravities:
+            self.work_loads += float(np.sum(
+                s.mass[act] * (s.v[act] @ self._gravity_now) * dt2))
+        self.dt1 = dt2
+        self.time = t + dt2
+        self.cycle += 1
+        self._timed("integration", tic)
+
+    def _kinematics(self, t, dt1, dt2, dt12) -> None:
+        """Gravity, /BCS, /IMPVEL, /RWALL, in the Radioss order (walls spec 4.7)."""
+        s, nodes = self.state, self.nodes
+        g = np.zeros(3)
+        for grav in self.gravities:
+            g += grav.apply(s, nodes, t)
+        self._gravity_now = g
+        for fixed in self.fixed:
+            fixed.apply(s, nodes)
+        for iv in self.impvels:
+            self.work_loads += iv.apply(s, nodes, t, dt2, dt12)
+        for wall in self.rwalls:
+            self.work_loads += wall.apply(s, nodes, dt2, dt12)
+
+    def _refresh_node_rows(self) -> None:
+        from radsph.state_builder import refresh_particle_rows
+
+        refresh_particle_rows(self.model, self.state, self.nodes)
+
+    # ------------------------------------------------------------------ balances
+
+    def _balance(self, dt1: float) -> None:
+        s = self.state
+        act = s.active == 1
+        e = self.energy
+        e.internal = self.backend.internal_energy(s)
+        vmid = s.v[act] + 0.5 * dt1 * s.a[act]
+        e.kinetic = 0.5 * float(np.sum(s.mass[act] * np.sum(vmid * vmid, axis=1)))
+        e.external_work = self.work_loads + self.inout.external_work
+        e.total = e.internal + e.kinetic
+        if self.cycle == 0:
+            e.e0 = e.total - e.external_work
+        denom = e.e0 + e.external_work
+        e.error = e.total / denom - 1.0 if abs(denom) > 1e-300 else 0.0
+        e.total_mass = float(np.sum(s.mass)) + float(np.sum(self.nodes.mass))
+
+        acc = self.accounting
+        acc.n_active = int(np.count_nonzero(act))
+        acc.n_reserve = int(self.state.reserve.count.sum())
+        acc.n_total = self.n_total
+        acc.m_active = float(np.sum(s.mass[act]))
+        acc.m_initial = self.m_initial
+        acc.m_injected = float(self.inout.mass_injected)
+        acc.m_exited = float(self.inout.mass_exited)
+        acc.n_injected = int(self.inout.n_injected)
+        acc.n_exited = int(self.inout.n_exited)
+        m_expected = acc.m_initial + acc.m_injected - acc.m_exited
+        e.mass_error = (acc.m_active - m_expected) / max(abs(m_expected), 1e-300)
+        if acc.n_active + acc.n_reserve != acc.n_total or abs(e.mass_error) > 1e-9:
+            raise SolverStop(
+                "INTERNAL ACCOUNTING ERROR (a bug in radsph): "
+                f"active {acc.n_active} + reserve {acc.n_reserve} != total {acc.n_total} "
+                f"or M_active {acc.m_active:.12g} != {m_expected:.12g}",
+                self.time, self.cycle)
+        self._check_finite()
+
+    def _check_finite(self) -> None:
+        s = self.state
+        act = s.active == 1
+        for name in ("x", "v", "a", "rho", "h", "eint", "sig"):
+            arr = getattr(s, name)[act]
+            bad = ~np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1)
+            if np.any(bad):
+                ids = s.node_id[act][bad][:10]
+                raise SolverStop(f"NaN or infinity in '{name}'", self.time, self.cycle,
+                                 [f"particle IDs: {', '.join(str(int(i)) for i in ids)}"])
+
+    # ------------------------------------------------------------------ run
+
+    def run(self, tstop: float | None = None) -> tuple[int, str]:
+        """Run to ``tstop`` (default ``/RUN`` Tstop); return (exit status, reason)."""
+        tstop = self.model.engine.Tstop if tstop is None else tstop
+        status, reason = EXIT_OK, "NORMAL TERMINATION"
+        try:
+            if self.outputs is not None:
+                self.outputs.start(self)
+            while self.time < tstop * (1.0 - 1e-12):
+                self.step()
+        except SolverStop as stop:
+            status, reason = EXIT_SOLVER_STOP, str(stop)
+        finally:
+            if self.outputs is not None:
+                self.outputs.finish(self, status, reason)
+        return status, reason
+
+
+def _read_th_csv(path: Path) -> dict[str, np.ndarray]:
+    if not path.exists():
+        return {}
+    import csv
+
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        return {}
+    header, data = rows[0], rows[1:]
+    arr = np.array([[float(v) for v in r] for r in data if r]) if data else np.zeros((0, len(header)))
+    return {name: arr[:, k] for k, name in enumerate(header)}
+
+
+def run(path, out=None, threads=None, engine=None, ignore_unsupported=False,
+        progress=False, write_outputs=True, tstop=None) -> RunResult:
+    """Read a deck, run it, return a :class:`RunResult` (see ``radsph.run``)."""
+    from radsph.deck import read_deck
+
+    if threads:
+        import numba
+
+        numba.set_num_threads(int(threads))
+    model = read_deck(path, engine=engine, ignore_unsupported=ignore_unsupported)
+    sim = Simulation(model, out, write_outputs=write_outputs, progress=progress)
+    t0 = wallclock.perf_counter()
+    status, reason = sim.run(tstop)
+    wall = wallclock.perf_counter() - t0
+    root = sim.outputs.root if sim.outputs is not None else ""
+    th = _read_th_csv(sim.out_dir / f"{root}T01.csv") if write_outputs else {}
+    return RunResult(status=status, reason=reason, model=model, state=sim.state,
+                     nodes=sim.nodes, out_dir=sim.out_dir, th=th, cycles=sim.cycle,
+                     time=sim.time, wall_time=wall, n_particles=sim.accounting.n_active)
+
+
+def run_command(args) -> int:
+    """``radsph run DECK [--engine F] [--out DIR] [--threads N]``."""
+    import sys
+
+    result = run(args.deck, out=args.out, threads=args.threads, engine=args.engine,
+                 ignore_unsupported=args.ignore_unsupported,
+                 progress=not args.quiet and os.isatty(1))
+    print(result.reason if result.status else
+          f"NORMAL TERMINATION: {result.cycles} cycles, t = {result.time:.6g}, "
+          f"{result.wall_time:.2f} s, outputs in {result.out_dir}",
+          file=sys.stderr if result.status else sys.stdout)
+    return result.status
