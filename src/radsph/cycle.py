@@ -292,17 +292,31 @@ class Simulation:
 
     # ------------------------------------------------------------------ run
 
-    def run(self, tstop: float | None = None) -> tuple[int, str]:
-        """Run to ``tstop`` (default ``/RUN`` Tstop); return (exit status, reason)."""
+    def run(self, tstop: float | None = None, checkpoint_every: int = 0,
+            checkpoint_path: str | Path | None = None) -> tuple[int, str]:
+        """Run to ``tstop`` (default ``/RUN`` Tstop); return (exit status, reason).
+
+        Every ``checkpoint_every`` cycles (or ``/RFILE/n``) a checkpoint is written
+        atomically to ``checkpoint_path``; Ctrl-C writes one before stopping.
+        """
+        from radsph.checkpoint import write_checkpoint
+
         tstop = self.model.engine.Tstop if tstop is None else tstop
+        every = checkpoint_every or self.model.engine.rfile_n
+        ckpt = Path(checkpoint_path) if checkpoint_path else self.out_dir / "checkpoint.rst"
         status, reason = EXIT_OK, "NORMAL TERMINATION"
         try:
             if self.outputs is not None:
                 self.outputs.start(self)
             while self.time < tstop * (1.0 - 1e-12):
                 self.step()
+                if every and self.cycle % every == 0:
+                    write_checkpoint(self, ckpt)
         except SolverStop as stop:
             status, reason = EXIT_SOLVER_STOP, str(stop)
+        except KeyboardInterrupt:
+            write_checkpoint(self, ckpt)
+            status, reason = 130, f"INTERRUPTED: checkpoint written to {ckpt}"
         finally:
             if self.outputs is not None:
                 self.outputs.finish(self, status, reason)
@@ -324,18 +338,29 @@ def _read_th_csv(path: Path) -> dict[str, np.ndarray]:
 
 
 def run(path, out=None, threads=None, engine=None, ignore_unsupported=False,
-        progress=False, write_outputs=True, tstop=None) -> RunResult:
-    """Read a deck, run it, return a :class:`RunResult` (see ``radsph.run``)."""
+        progress=False, write_outputs=True, tstop=None, restart=None,
+        checkpoint_every=0, checkpoint_path=None) -> RunResult:
+    """Read a deck, run it, return a :class:`RunResult` (see ``radsph.run``).
+
+    ``restart``: a checkpoint file to continue from; ``checkpoint_every``: cycles
+    between checkpoints (0 = only ``/RFILE``); ``tstop`` overrides ``/RUN`` Tstop.
+    """
+    from radsph.checkpoint import read_checkpoint, restore
     from radsph.deck import read_deck
 
     if threads:
         import numba
 
         numba.set_num_threads(int(threads))
+    payload = read_checkpoint(restart) if restart else None
+    if payload is not None and path is None:
+        path = payload["deck"]
     model = read_deck(path, engine=engine, ignore_unsupported=ignore_unsupported)
     sim = Simulation(model, out, write_outputs=write_outputs, progress=progress)
+    if payload is not None:
+        restore(sim, payload)
     t0 = wallclock.perf_counter()
-    status, reason = sim.run(tstop)
+    status, reason = sim.run(tstop, checkpoint_every, checkpoint_path)
     wall = wallclock.perf_counter() - t0
     root = sim.outputs.root if sim.outputs is not None else ""
     th = _read_th_csv(sim.out_dir / f"{root}T01.csv") if write_outputs else {}
@@ -350,7 +375,8 @@ def run_command(args) -> int:
 
     result = run(args.deck, out=args.out, threads=args.threads, engine=args.engine,
                  ignore_unsupported=args.ignore_unsupported,
-                 progress=not args.quiet and os.isatty(1))
+                 progress=not args.quiet and os.isatty(1), restart=args.restart,
+                 checkpoint_every=args.checkpoint_every)
     print(result.reason if result.status else
           f"NORMAL TERMINATION: {result.cycles} cycles, t = {result.time:.6g}, "
           f"{result.wall_time:.2f} s, outputs in {result.out_dir}",
