@@ -55,7 +55,11 @@ def write_pvd(path: str, entries: list[tuple[float, str]]) -> None:
 
 def _write_vtu(path: str, mesh: meshio.Mesh) -> None:
     tmp = path[:-4] + ".tmp.vtu"
-    meshio.write(tmp, mesh, file_format="vtu")
+    if len(mesh.points) == 0:  # a frame with no active particle: valid, uncompressed, no cell
+        mesh = meshio.Mesh(mesh.points, [], point_data=mesh.point_data)
+        meshio.write(tmp, mesh, file_format="vtu", compression=None)
+    else:
+        meshio.write(tmp, mesh, file_format="vtu")
     os.replace(tmp, path)
 
 
