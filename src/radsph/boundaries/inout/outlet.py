@@ -1,0 +1,227 @@
+"""General outlet, Ityp 2 (radioss_sph_inout.md 3.5-3.9; keyword comments 4, 16-18;
+decisions.md defects 4 and 7).
+
+After the neighbour search:
+
+* zone particles ``-Dist < d < 0`` of the part are flagged, their outgoing normal ``-n``
+  stored; ``SPHVELN = (v.(-n), p)`` is stored for zone particles at the first call and
+  refreshed every cycle for upstream particles (``d >= 0``) near the surface;
+* the crossing mass is counted (``section.CrossingCounter``, +m outwards);
+* a zone particle with no non-outgoing true neighbour is switched off: its kinetic
+  energy (not at t = 0) and internal energy ``eint V0`` leave the external work, it is
+  parked at the reserve point and pushed on top of its part's reserve, and removed from
+  the neighbour lists.  Otherwise its nearest non-outgoing true neighbour ``p`` is kept.
+
+After the density: ``grad_v`` and ``div v`` copied from ``p``, ``rho = rho_old (1 - div v DT1)``.
+
+After the material law: ``P = max(FscaleP f_P(t), Pmin)``, or with ``fct_IDP = 0`` the
+pressure ``-tr(sig_p)/3`` of ``p`` (no clip; without ``p`` the particle keeps its own).
+Only the spherical part of the stress is replaced, ``sig_kk += P_current - P``, and
+``(P - P_current)(m/rho - m/rho_old)`` is external work.
+
+Velocity (after ``a = F/m``): ``v_i = u_p + grad(u)_p (x_i - x_p)`` with ``u = v + a DT12``
+the predicted velocities and ``grad(u)_p`` the Shepard-normalised SPH gradient over ``p``'s
+non-outgoing real neighbours (``p`` itself in the normalisation through ``W(0)``); an
+incoming normal component (``v_i.(-n) < 0``) is removed; ``a = (v_i - v)/DT12`` and the
+kinetic energy change is external work.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from radsph.boundaries.inout._kernel import kernel_dw_over_r, kernel_w
+from radsph.boundaries.inout.flow_filter import ButterworthFilter
+from radsph.boundaries.inout.functions import lookup
+from radsph.boundaries.inout.section import CrossingCounter
+from radsph.boundaries.inout.surfaces import FAR
+from radsph.boundaries.inout.zones import Condition, outlet_zone
+
+
+def pressure_of(sig: np.ndarray) -> np.ndarray:
+    """p = -(sxx + syy + szz)/3."""
+    return -(sig[..., 0] + sig[..., 1] + sig[..., 2]) / 3.0
+
+
+def impose_pressure(state, rows: np.ndarray, p_new: np.ndarray) -> float:
+    """Replace the spherical part of the stress of ``rows`` by ``-p_new``; returns the work."""
+    if rows.size == 0:
+        return 0.0
+    p_cur = pressure_of(state.sig[rows])
+    state.sig[rows, 0:3] += (p_cur - p_new)[:, None]
+    m = state.mass[rows]
+    dvol = m / state.rho[rows] - m / state.rho_old[rows]
+    return float(np.sum((p_new - p_cur) * dvol))
+
+
+def drop_inactive_from_neighbour_lists(state) -> None:
+    """Remove inactive rows (and ghosts of inactive owners) from the true-neighbour CSR."""
+    nl = state.neighbours
+    start = np.asarray(nl.nbr_start, np.int64)
+    nbr = np.asarray(nl.nbr)
+    nrows = start.shape[0] - 1
+    if nbr.size == 0 or nrows <= 0:
+        return
+    n = state.n
+    target = nbr.astype(np.int64)
+    ghost = target >= n
+    owner = np.asarray(state.ghosts.owner, np.int64)
+    if np.any(ghost):
+        g = target[ghost] - n
+        mapped = np.full(g.shape, -1, np.int64)
+        valid = g < owner.shape[0]
+        mapped[valid] = owner[g[valid]]
+        target[ghost] = mapped
+    keep = np.zeros(nbr.shape[0], bool)
+    ok = target >= 0
+    keep[ok] = state.active[target[ok]] == 1
+    entry_row = np.repeat(np.arange(nrows, dtype=np.int64), np.diff(start))
+    own_active = np.ones(nrows, bool)
+    own_active[:min(nrows, n)] = state.active[:min(nrows, n)] == 1
+    keep &= own_active[entry_row]
+    counts = np.bincount(entry_row[keep], minlength=nrows)
+    new_start = np.zeros(nrows + 1, np.int64)
+    np.cumsum(counts, out=new_start[1:])
+    nl.nbr = np.ascontiguousarray(nbr[keep])
+    nl.nbr_start = new_start
+
+
+@njit(parallel=True, cache=True)
+def extrapolate_velocity(rows, near, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12,
+                         zone_normal):
+    """Extrapolated velocity of each zone row from its nearest non-outgoing particle."""
+    k = rows.shape[0]
+    out = np.zeros((k, 3))
+    for q in prange(k):
+        i = rows[q]
+        p = near[q]
+        up = v[p] + a[p] * dt12
+        g = np.zeros((3, 3))
+        wsum = mass[p] / rho[p] / (math.pi * h[p] ** 3)
+        for jj in range(nbr_start[p], nbr_start[p + 1]):
+            j = nbr[jj]
+            if j >= n or j == p or nonout[j] == 0:
+                continue
+            vj = mass[j] / rho[j]
+            dx = x[p] - x[j]
+            r = math.sqrt(dx @ dx)
+            hh = 0.5 * (h[p] + h[j])
+            wsum += vj * kernel_w(r, hh)
+            if r > 0.0:
+                f = vj * kernel_dw_over_r(r, hh)
+                du = v[j] + a[j] * dt12 - up
+                for c1 in range(3):
+                    for c2 in range(3):
+                        g[c1, c2] += f * du[c1] * dx[c2]
+        if wsum > 0.0:
+            g /= wsum
+        vi = up + g @ (x[i] - x[p])
+        zn = zone_normal[i]
+        vout = vi @ zn
+        if vout < 0.0:
+            vi = vi - vout * zn
+        out[q] = vi
+    return out
+
+
+class OutletCondition(Condition):
+    """/SPH/INOUT Ityp 2 (see module doc)."""
+
+    positive_along_normal = False
+
+    def __init__(self, index, spec, part_index, part_id, surface, model, state):
+        super().__init__(index, spec, part_index, part_id, surface)
+        scale = spec.FscaleP
+        if spec.fct_IDP and scale == 0.0:
+            scale = 1.0
+        self.pressure = lookup(model, spec.fct_IDP, scale, "fct_IDP")
+        self.pmin = float(state.materials.pmin[state.parts.mat[part_index]])
+        self.crossing = CrossingCounter(positive_along_normal=self.positive_along_normal)
+        self.filter = ButterworthFilter(spec.Fcut)
+        self.first_call = True
+        self.n_crossed = 0
+
+    # ------------------------------------------------------------------ after neighbours
+    def classify(self, state, nodes) -> None:
+        """Zone flags, outgoing normals and SPHVELN (3.5)."""
+        verts = self.surface.vertices(state, nodes)
+        rows, d, n = self.distances(state, verts, self.Dist)
+        inz = outlet_zone(d, self.Dist)
+        zr = rows[inz]
+        out_n = -n
+        state.zone[zr] = self.zone_flag
+        state.zone_normal[zr] = out_n[inz]
+        state.zone_dist[zr] = d[inz]
+        if self.first_call and zr.size:
+            state.veln_old[zr, 0] = np.sum(state.v[zr] * out_n[inz], axis=1)
+            state.veln_old[zr, 1] = pressure_of(state.sig[zr])
+        up = (d >= 0.0) & (d < FAR)
+        ur = rows[up]
+        if ur.size:
+            state.veln_old[ur, 0] = np.sum(state.v[ur] * out_n[up], axis=1)
+            state.veln_old[ur, 1] = pressure_of(state.sig[ur])
+        self.first_call = False
+
+    def count_crossings(self, state, nodes, dt_old: float) -> None:
+        dm, dn = self.crossing.count(self, state, nodes, dt_old, extra_margin=self.Dist)
+        self.flow_raw += dm
+        self.n_crossed += dn
+
+    # ------------------------------------------------------------------ after density
+    def after_density(self, state, near_of_row: np.ndarray, dt1: float) -> None:
+        rows = self.zone_rows(state)
+        p = near_of_row[rows]
+        ok = p >= 0
+        rows, p = rows[ok], p[ok]
+        if rows.size == 0:
+            return
+        state.grad_v[rows] = state.grad_v[p]
+        state.divv[rows] = state.divv[p]
+        state.rho[rows] = state.rho_old[rows] * (1.0 - state.divv[p] * dt1)
+
+    # ------------------------------------------------------------------ after material
+    def new_pressure(self, state, rows, near, t: float, dt1: float) -> np.ndarray:
+        if self.spec.fct_IDP:
+            return np.full(rows.size, max(self.pressure(t), self.pmin))
+        p_new = pressure_of(state.sig[rows])
+        ok = near >= 0
+        p_new[ok] = pressure_of(state.sig[near[ok]])
+        return p_new
+
+    def after_material(self, state, near_of_row: np.ndarray, t: float, dt1: float) -> float:
+        rows = self.zone_rows(state)
+        if rows.size == 0:
+            return 0.0
+        p_new = self.new_pressure(state, rows, near_of_row[rows], t, dt1)
+        work = impose_pressure(state, rows, p_new)
+        self.external_work += work
+        return work
+
+    # ------------------------------------------------------------------ velocity
+    def impose_velocity(self, state, near_of_row, nonout, dt12: float) -> float:
+        rows = self.zone_rows(state)
+        p = near_of_row[rows]
+        ok = p >= 0
+        rows, p = rows[ok], p[ok]
+        if rows.size == 0:
+            return 0.0
+        nl = state.neighbours
+        vi = extrapolate_velocity(rows, p, state.x, state.v, state.a, state.mass, state.rho,
+                                  state.h, nonout, np.asarray(nl.nbr_start, np.int64),
+                                  np.asarray(nl.nbr), state.n, dt12, state.zone_normal)
+        u = state.v[rows] + state.a[rows] * dt12
+        m = state.mass[rows]
+        work = float(np.sum(0.5 * m * (np.sum(vi ** 2, axis=1) - np.sum(u ** 2, axis=1))))
+        if dt12 > 0.0:
+            state.a[rows] = (vi - state.v[rows]) / dt12
+        else:
+            state.v[rows] = vi
+            state.a[rows] = 0.0
+        self.external_work += work
+        return work
+
+    def measure(self, dt2: float) -> None:
+        self.flow = self.filter.step(self.flow_raw, dt2)

@@ -1,0 +1,69 @@
+"""Up-front checks before the first cycle (issue 4 item 8; decisions.md 5).
+
+* Reserve: for each part fed by inlets, the particles needed until Tstop are estimated
+  from the inlet functions, ``sum_J floor(integral_0^Tstop rho(t) A_J |Vn(t)| dt / mp)``,
+  and compared with the part's reserve.
+* Inlet segment areas: the particle spacing along the flow is ``mp/(rho_in A_J)``; it
+  matches the spacing ``dx = (mp/rho_ref)^(1/3)`` of the part's lattice when
+  ``A_J = mp/(rho_in dx)``.  Segments farther than 20 % from that area are reported.
+* ``Dist`` below twice the smoothing length of the part (keyword comment 7) and NRF with
+  ``lc <= 0`` are reported.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from radsph.boundaries.inout.functions import integral_of_product
+
+
+def needed_particles(inlet, tstop: float) -> int:
+    """Reserve particles an inlet needs from t = 0 to ``tstop`` (estimate)."""
+    per_area = integral_of_product(inlet.rho, inlet.vn, 0.0, tstop)
+    return int(np.sum(np.floor(per_area * inlet.areas / inlet.mp + 1e-9)))
+
+
+def check(inout, state, tstop: float) -> list[str]:
+    """Warnings (text lines) about the /SPH/INOUT set-up; empty when all is well."""
+    warnings: list[str] = []
+    inlets = [c for c in inout.conditions if c.Ityp == 1]
+    by_part: dict[int, list] = {}
+    for c in inlets:
+        by_part.setdefault(c.part_index, []).append(c)
+    for p, conds in by_part.items():
+        need = sum(needed_particles(c, tstop) for c in conds)
+        have = int(state.reserve.count[p]) if state.reserve is not None else 0
+        if need > have:
+            ids = ", ".join(f"/SPH/INOUT/{c.inout_id}" for c in conds)
+            warnings.append(
+                f"WARNING: {ids} (inlet of part {conds[0].part_id}) needs about {need} reserve "
+                f"particles until Tstop = {tstop:.6g}, but the part's reserve holds {have}: "
+                f"add at least {need - have} to /SPH/RESERVE/{conds[0].part_id} or the run "
+                f"will stop when the reserve is empty")
+    for c in inlets:
+        rho0 = c.rho(0.0)
+        rho = rho0 if rho0 > 0.0 else c.rho_ref
+        dx = (c.mp / c.rho_ref) ** (1.0 / 3.0)
+        expected = c.mp / (rho * dx)
+        bad = np.abs(c.areas - expected) > 0.2 * expected
+        if np.any(bad):
+            warnings.append(
+                f"WARNING: /SPH/INOUT/{c.inout_id}: {int(np.count_nonzero(bad))} of "
+                f"{c.areas.size} inlet segments have an area outside 20 % of "
+                f"mp/(rho dx) = {expected:.6g} (areas {c.areas.min():.6g} to "
+                f"{c.areas.max():.6g}, dx = {dx:.6g}): injected particles will be spaced "
+                f"unevenly along the flow; mesh the inlet surface with segments of about "
+                f"that area")
+    for c in inout.conditions:
+        if c.Ityp in (1, 2, 3):
+            h = float(state.parts.h_new[c.part_index])
+            if h > 0.0 and c.Dist < 2.0 * h:
+                warnings.append(
+                    f"WARNING: /SPH/INOUT/{c.inout_id}: Dist = {c.Dist:.6g} is below twice the "
+                    f"smoothing length of part {c.part_id} (2h = {2.0 * h:.6g}); the zone "
+                    f"should control particles over at least 2h")
+        if c.Ityp == 3 and c.lc <= 0.0:
+            warnings.append(
+                f"WARNING: /SPH/INOUT/{c.inout_id}: non-reflective frontier with lc = {c.lc:g}: "
+                f"the pressure is set to P_inf at once (give lc > 0)")
+    return warnings

@@ -1,0 +1,273 @@
+"""Surfaces of /SPH/INOUT conditions: vertices, normals, areas, signed distance
+(radioss_sph_inout.md 3.2, 3.11; decisions.md defect 2).
+
+Segment ``(x1, x2, x3, x4)`` (a triangle has ``x4 = x3``) has the right-hand normal
+``n ∝ ((x2 + x3 - x1 - x4)/2) × ((x3 + x4 - x1 - x2)/2)``; the user orients it into the
+fluid (downstream of an inlet, upstream of an outlet).  Three points ``M, M1, M2`` define
+one finite parallelogram ``(M, M1, M1 + M2 - M, M2)`` with normal ``∝ (M1 - M) × (M2 - M)``.
+
+Signed distance of a point ``p`` to one segment: a quad is split into the 4 sub-triangles
+``(x_k, x_{k+1}, C)`` around its centroid ``C``, a triangle is its own single sub-triangle.
+The distance is the exact Euclidean distance to the nearest sub-triangle (interior, edge or
+corner); its sign is the side of that sub-triangle's plane (right-hand normal, which is the
+segment normal for a flat segment), so edges and corners of triangles get the right sign.
+``d > 0`` on the side the normal points to.  Over several segments the one with the
+smallest ``|d|`` wins; segments within 0.1 % of the minimum sum their normals.
+Points outside the search box keep ``d = 1e20`` (``FAR``).
+
+Surfaces given by segments (mode 0) or three nodes (mode 2) follow the current node
+positions (``NodeState.x``, or the particle position for nodes that are SPH particles);
+three coordinates (mode 1) stay fixed.  Inlet areas are computed once, at construction.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+FAR = 1.0e20
+
+MODE_SEGMENTS, MODE_POINTS, MODE_NODES = 0, 1, 2
+MODE_NAMES = {MODE_SEGMENTS: "segments", MODE_POINTS: "three points (fixed)",
+              MODE_NODES: "three nodes (moving)"}
+
+
+# ----------------------------------------------------------------------------- geometry
+
+def segment_normals(verts: np.ndarray) -> np.ndarray:
+    """Unit right-hand normals (nseg, 3) of segments ``verts`` (nseg, 4, 3)."""
+    d1 = 0.5 * (verts[:, 1] + verts[:, 2] - verts[:, 0] - verts[:, 3])
+    d2 = 0.5 * (verts[:, 2] + verts[:, 3] - verts[:, 0] - verts[:, 1])
+    n = np.cross(d1, d2)
+    norm = np.linalg.norm(n, axis=1)
+    norm[norm == 0.0] = 1.0
+    return n / norm[:, None]
+
+
+def segment_areas(verts: np.ndarray, is_tri: np.ndarray) -> np.ndarray:
+    """Areas ``(|(x1-x2)×(x3-x2)| + |(x1-x4)×(x3-x4)|)/2``, second term for quads only."""
+    a1 = np.linalg.norm(np.cross(verts[:, 0] - verts[:, 1], verts[:, 2] - verts[:, 1]), axis=1)
+    a2 = np.linalg.norm(np.cross(verts[:, 0] - verts[:, 3], verts[:, 2] - verts[:, 3]), axis=1)
+    return 0.5 * (a1 + np.where(is_tri, 0.0, a2))
+
+
+def segment_centroids(verts: np.ndarray, is_tri: np.ndarray) -> np.ndarray:
+    """Average of the 4 nodes, or of the 3 distinct nodes of a triangle."""
+    quad = verts.mean(axis=1)
+    tri = verts[:, :3].mean(axis=1)
+    return np.where(is_tri[:, None], tri, quad)
+
+
+def parallelogram(m: np.ndarray, m1: np.ndarray, m2: np.ndarray) -> np.ndarray:
+    """Vertices (1, 4, 3) of the finite parallelogram (M, M1, M1 + M2 - M, M2)."""
+    return np.array([[m, m1, m1 + m2 - m, m2]], dtype=np.float64)
+
+
+class SurfaceGeometry:
+    """Geometry of one condition's surface (see module doc for the modes).
+
+    ``segments``: (nseg, 4) internal node indices (mode 0); ``nodes3``: 3 internal node
+    indices (mode 2); ``points``: (3, 3) rows M, M1, M2 (mode 1).
+    """
+
+    def __init__(self, mode: int, segments=None, nodes3=None, points=None):
+        self.mode = int(mode)
+        if self.mode == MODE_SEGMENTS:
+            self.segments = np.asarray(segments, np.int64).reshape(-1, 4)
+            self.is_tri = self.segments[:, 3] == self.segments[:, 2]
+        else:
+            self.segments = np.zeros((0, 4), np.int64)
+            self.is_tri = np.zeros(1, bool)
+        self.nodes3 = None if nodes3 is None else np.asarray(nodes3, np.int64)
+        self.points = None if points is None else np.asarray(points, np.float64).reshape(3, 3)
+        self.area0: np.ndarray | None = None
+
+    @property
+    def n_segments(self) -> int:
+        return len(self.is_tri)
+
+    @property
+    def moves(self) -> bool:
+        return self.mode != MODE_POINTS
+
+    def vertices(self, state, nodes, dt_back: float = 0.0) -> np.ndarray:
+        """Vertices (nseg, 4, 3) at the current positions, or at ``x - dt_back v``."""
+        if self.mode == MODE_POINTS:
+            p = self.points
+            return parallelogram(p[0], p[1], p[2])
+        idx = self.segments.reshape(-1) if self.mode == MODE_SEGMENTS else self.nodes3
+        x = node_positions(state, nodes, idx, dt_back)
+        if self.mode == MODE_SEGMENTS:
+            return x.reshape(-1, 4, 3)
+        return parallelogram(x[0], x[1], x[2])
+
+    def node_speed_max(self, state, nodes) -> float:
+        """Largest speed of the surface nodes (0 for fixed points)."""
+        if self.mode == MODE_POINTS:
+            return 0.0
+        idx = self.segments.reshape(-1) if self.mode == MODE_SEGMENTS else self.nodes3
+        v = node_velocities(state, nodes, idx)
+        return float(np.sqrt(np.max(np.sum(v * v, axis=1)))) if len(v) else 0.0
+
+
+def node_positions(state, nodes, idx: np.ndarray, dt_back: float = 0.0) -> np.ndarray:
+    """Positions of model nodes ``idx``: the particle's for SPH nodes, else ``nodes.x``."""
+    x = np.array(nodes.x[idx], dtype=np.float64)
+    if dt_back != 0.0:
+        x -= dt_back * nodes.v[idx]
+    rows = np.asarray(nodes.particle_row)[idx]
+    own = rows >= 0
+    if np.any(own):
+        r = rows[own]
+        x[own] = state.x[r] - dt_back * state.v[r]
+    return x
+
+
+def node_velocities(state, nodes, idx: np.ndarray) -> np.ndarray:
+    v = np.array(nodes.v[idx], dtype=np.float64)
+    rows = np.asarray(nodes.particle_row)[idx]
+    own = rows >= 0
+    if np.any(own):
+        v[own] = state.v[rows[own]]
+    return v
+
+
+# ----------------------------------------------------------------------------- distance kernels
+
+@njit(cache=True)
+def _closest_on_triangle(p, a, b, c):
+    """Closest point of triangle abc to p (Voronoi regions of vertices, edges, face)."""
+    ab = b - a
+    ac = c - a
+    ap = p - a
+    d1 = ab @ ap
+    d2 = ac @ ap
+    if d1 <= 0.0 and d2 <= 0.0:
+        return a.copy()
+    bp = p - b
+    d3 = ab @ bp
+    d4 = ac @ bp
+    if d3 >= 0.0 and d4 <= d3:
+        return b.copy()
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        return a + (d1 / (d1 - d3)) * ab
+    cp = p - c
+    d5 = ab @ cp
+    d6 = ac @ cp
+    if d6 >= 0.0 and d5 <= d6:
+        return c.copy()
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        return a + (d2 / (d2 - d6)) * ac
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b)
+    denom = va + vb + vc
+    if denom == 0.0:  # degenerate triangle: nearest of its vertices
+        return a.copy()
+    v = vb / denom
+    w = vc / denom
+    return a + ab * v + ac * w
+
+
+@njit(cache=True)
+def _cross(u, v):
+    return np.array([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                     u[0] * v[1] - u[1] * v[0]])
+
+
+@njit(cache=True)
+def segment_normal(v):
+    """Unit right-hand normal of one segment v (4, 3)."""
+    n = _cross(0.5 * (v[1] + v[2] - v[0] - v[3]), 0.5 * (v[2] + v[3] - v[0] - v[1]))
+    nn = math.sqrt(n @ n)
+    if nn > 0.0:
+        n = n / nn
+    return n
+
+
+@njit(cache=True)
+def segment_signed_distance(p, v, is_tri):
+    """Signed distance of point p (3,) to segment v (4, 3) (see module doc)."""
+    nseg = segment_normal(v)
+    best = np.inf
+    side = 0.0
+    ntri = 1 if is_tri else 4
+    centre = 0.25 * (v[0] + v[1] + v[2] + v[3])
+    for k in range(ntri):
+        if is_tri:
+            a = v[0]
+            b = v[1]
+            c = v[2]
+        else:
+            a = v[k]
+            b = v[(k + 1) % 4]
+            c = centre
+        q = _closest_on_triangle(p, a, b, c)
+        e = p - q
+        dist = math.sqrt(e @ e)
+        if dist < best:
+            best = dist
+            nt = _cross(b - a, c - a)
+            nn = math.sqrt(nt @ nt)
+            if nn > 1e-300:
+                side = ((p - a) @ nt) / nn
+            else:
+                side = (p - a) @ nseg
+    return best if side >= 0.0 else -best
+
+
+@njit(parallel=True, cache=True)
+def signed_distances(pts, verts, is_tri, seg_lo, seg_hi):
+    """Signed distance of each point to the surface and the normal of its nearest segment.
+
+    pts (k, 3); verts (nseg, 4, 3); seg_lo/seg_hi (nseg, 3) segment bounding boxes.
+    Returns d (k,) and unit normals (k, 3); a segment whose box is farther than the best
+    distance so far is skipped (it cannot be nearer).
+    """
+    k = pts.shape[0]
+    nseg = verts.shape[0]
+    d_out = np.full(k, FAR)
+    n_out = np.zeros((k, 3))
+    for i in prange(k):
+        p = pts[i]
+        best = FAR
+        nacc = np.zeros(3)
+        for j in range(nseg):
+            gap2 = 0.0
+            for c in range(3):
+                g = max(seg_lo[j, c] - p[c], p[c] - seg_hi[j, c], 0.0)
+                gap2 += g * g
+            ab = abs(best)
+            if gap2 > ab * ab * (1.0 + 2.1e-3):
+                continue
+            d = segment_signed_distance(p, verts[j], is_tri[j])
+            ad = abs(d)
+            if ad < ab * (1.0 - 1e-3):
+                best = d
+                nacc = segment_normal(verts[j])
+            elif ad <= ab * (1.0 + 1e-3):
+                nacc = nacc + segment_normal(verts[j])
+                if ad < ab:
+                    best = d
+        nn = math.sqrt(nacc @ nacc)
+        if nn > 0.0:
+            nacc = nacc / nn
+        d_out[i] = best
+        n_out[i] = nacc
+    return d_out, n_out
+
+
+def boxes(verts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-segment bounding boxes (nseg, 3) of ``verts``."""
+    return verts.min(axis=1), verts.max(axis=1)
+
+
+def surface_distances(pts: np.ndarray, verts: np.ndarray, is_tri: np.ndarray):
+    """``signed_distances`` with the boxes computed here (convenience for callers/tests)."""
+    lo, hi = boxes(verts)
+    pts = np.ascontiguousarray(pts, np.float64).reshape(-1, 3)
+    return signed_distances(pts, np.ascontiguousarray(verts), np.asarray(is_tri, np.bool_), lo, hi)

@@ -1,0 +1,139 @@
+"""Zones of /SPH/INOUT conditions, recomputed every cycle (radioss_sph_inout.md 3.3).
+
+* inlet zone: ``0 <= d < Dist``; outlet and NRF zones: ``-Dist < d < 0``, with ``d`` the
+  signed distance to the condition's surface (``surfaces``);
+* only active particles of the condition's part, inside the surface bounding box grown by
+  the margin, are tested;
+* ``state.zone[i] = 1 + k`` for the condition of index ``k`` (later conditions overwrite
+  earlier ones; outlets, classified after the neighbour search, overwrite inlets);
+* a particle is *non-outgoing* when it is active and its zone is 0 or an inlet zone.
+
+``Condition`` is the common part of every condition: identification, part, surface,
+accounting and flow attributes read by the outputs.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from radsph.boundaries.inout.surfaces import FAR, boxes, signed_distances
+
+
+class Condition:
+    """One /SPH/INOUT condition (common part).
+
+    Attributes read by the outputs: ``inout_id``, ``Ityp``, ``title``, ``flow`` (filtered
+    cumulated crossing mass, ``/TH/SPH_FLOW`` FLOW), ``flow_raw`` (unfiltered), ``mass_in``
+    / ``n_in`` (mass and number of particles this condition injected), ``mass_out`` /
+    ``n_out`` (mass and number it deactivated), ``external_work`` (its share).
+    """
+
+    def __init__(self, index: int, spec, part_index: int, part_id: int, surface):
+        self.index = int(index)
+        self.zone_flag = int(index) + 1
+        self.spec = spec
+        self.inout_id = int(spec.inout_id)
+        self.Ityp = int(spec.Ityp)
+        self.title = str(spec.title)
+        self.part_index = int(part_index)
+        self.part_id = int(part_id)
+        self.surface = surface
+        self.Dist = float(spec.Dist)
+        self.flow = 0.0
+        self.flow_raw = 0.0
+        self.mass_in = 0.0
+        self.mass_out = 0.0
+        self.n_in = 0
+        self.n_out = 0
+        self.external_work = 0.0
+
+    @property
+    def type_name(self) -> str:
+        return {1: "INLET", 2: "GENERAL OUTLET", 3: "NON-REFLECTIVE FRONTIER",
+                4: "CONTROL SECTION"}.get(self.Ityp, "?")
+
+    def distances(self, state, verts: np.ndarray, margin: float, x: np.ndarray | None = None,
+                  rows: np.ndarray | None = None):
+        """Candidate rows and their signed distance / nearest-segment normal.
+
+        Candidates: active particles of the part strictly inside the bounding box of
+        ``verts`` grown by ``margin`` (or the given ``rows``).  ``x`` replaces the
+        positions (old positions for crossings).
+        """
+        if rows is None:
+            rows = candidate_rows(state, self.part_index, verts, margin)
+        pts = state.x[rows] if x is None else x
+        lo, hi = boxes(verts)
+        d, n = signed_distances(np.ascontiguousarray(pts), np.ascontiguousarray(verts),
+                                np.ascontiguousarray(self.surface.is_tri), lo, hi)
+        return rows, d, n
+
+    def zone_rows(self, state) -> np.ndarray:
+        """Rows currently flagged in this condition's zone."""
+        return np.flatnonzero(state.zone == self.zone_flag)
+
+
+def candidate_rows(state, part_index: int, verts: np.ndarray, margin: float) -> np.ndarray:
+    """Active rows of the part strictly inside the box of ``verts`` grown by ``margin``."""
+    lo = verts.reshape(-1, 3).min(axis=0) - margin
+    hi = verts.reshape(-1, 3).max(axis=0) + margin
+    x = state.x
+    inside = ((state.part == part_index) & (state.active == 1)
+              & (x[:, 0] > lo[0]) & (x[:, 0] < hi[0]) & (x[:, 1] > lo[1]) & (x[:, 1] < hi[1])
+              & (x[:, 2] > lo[2]) & (x[:, 2] < hi[2]))
+    return np.flatnonzero(inside)
+
+
+def inlet_zone(d: np.ndarray, Dist: float) -> np.ndarray:
+    """Mask of the inlet zone ``0 <= d < Dist``."""
+    return (d >= 0.0) & (d < Dist) & (d < FAR)
+
+
+def outlet_zone(d: np.ndarray, Dist: float) -> np.ndarray:
+    """Mask of the outlet / NRF zone ``-Dist < d < 0``."""
+    return (d < 0.0) & (d > -Dist)
+
+
+def non_outgoing(state, is_inlet_flag: np.ndarray) -> np.ndarray:
+    """uint8 (n,): 1 for active rows whose zone is 0 or an inlet zone.
+
+    ``is_inlet_flag[z]`` is True for zone value z = 0 and for inlet conditions.
+    """
+    return ((state.active == 1) & is_inlet_flag[state.zone]).astype(np.uint8)
+
+
+@njit(parallel=True, cache=True)
+def nearest_non_outgoing(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
+    """For each row: (nearest non-outgoing real true neighbour or -1, has any).
+
+    Ghost neighbours (index >= n) count for "interacts with a non-outgoing particle"
+    through their owner row, but only real rows can be the nearest one (their position
+    is known).  Ties go to the lower index: lists are ascending and the test is strict.
+    """
+    k = rows.shape[0]
+    nearest = np.full(k, -1, np.int64)
+    has = np.zeros(k, np.uint8)
+    for q in prange(k):
+        i = rows[q]
+        best = math.inf
+        for jj in range(nbr_start[i], nbr_start[i + 1]):
+            j = nbr[jj]
+            if j == i:
+                continue
+            if j >= n:
+                g = j - n
+                if g < ghost_owner.shape[0] and nonout[ghost_owner[g]] == 1:
+                    has[q] = 1
+                continue
+            if nonout[j] == 0:
+                continue
+            has[q] = 1
+            r2 = ((x[j, 0] - x[i, 0]) ** 2 + (x[j, 1] - x[i, 1]) ** 2
+                  + (x[j, 2] - x[i, 2]) ** 2)
+            if r2 < best:
+                best = r2
+                nearest[q] = j
+    return nearest, has
