@@ -1,0 +1,46 @@
+"""``radsph plot`` and the plots written after a run are valid PNGs."""
+
+import fakesim
+import numpy as np
+import pytest
+
+from radsph.cli import main
+from radsph.output.plots import flow_rate
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def is_png(path):
+    with open(path, "rb") as f:
+        return f.read(8) == PNG and path.stat().st_size > 1000
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    d = tmp_path_factory.mktemp("plots")
+    fakesim.run(fakesim.make_model(), d, n_cycles=15, quiet=True)
+    return d
+
+
+def test_plots_after_run(run_dir):
+    assert is_png(run_dir / "CASE_energies.png")
+    assert is_png(run_dir / "CASE_sph_flow_1.png")
+
+
+def test_plot_command(run_dir, tmp_path, capsys):
+    csv = str(run_dir / "CASET01.csv")
+    assert main(["plot", csv, "KINETIC ENERGY", "SPH_FLOW/1/*/FLOW", "--out", str(tmp_path)]) == 0
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == ["CASE_KINETIC_ENERGY.png", "CASE_SPH_FLOW_1_1_FLOW.png",
+                     "CASE_SPH_FLOW_1_2_FLOW.png"]
+    assert all(is_png(tmp_path / n) for n in names)
+    out2 = tmp_path / "default"
+    assert main(["plot", csv, "--out", str(out2)]) == 0
+    assert is_png(out2 / "CASE_energies.png") and is_png(out2 / "CASE_sph_flow_1.png")
+    assert main(["plot", csv, "NO SUCH COLUMN", "--out", str(tmp_path)]) == 2
+    assert "no column matches" in capsys.readouterr().err
+
+
+def test_flow_rate():
+    t = np.linspace(0.0, 1.0, 11)
+    np.testing.assert_allclose(flow_rate(t, 3.0 * t + 1.0), 3.0)
