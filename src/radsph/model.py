@@ -385,6 +385,7 @@ class IniVel:
     Tstart: float = 0.0
     sens_ID: int = 0
     where: Where = field(default_factory=Where)
+    V_global: np.ndarray = field(default_factory=lambda: np.zeros(3))  # rotated from skew_ID
 
 
 @dataclass
@@ -544,6 +545,7 @@ class THGroup:
     names: list[str] = field(default_factory=list)
     skews: list[int] = field(default_factory=list)
     where: Where = field(default_factory=Where)
+    prefix: str = "TH"  # 'TH', or 'ATH' .. 'ITH' for the extra files
 
 
 @dataclass
@@ -557,6 +559,9 @@ class Engine:
     dt_TH: float = 0.0  # 0: no time history beyond t = 0
     anim_Tstart: float = 0.0
     anim_Tfreq: float = 0.0  # 0: no animation
+    anim_Tstop: float = 0.0  # 0: never stop writing
+    anim_nb_frame: int = 0
+    anim_fct_ID: int = 0
     anim_elem: list[str] = field(default_factory=list)
     anim_vect: list[str] = field(default_factory=list)
     DTFAC: float = 0.9
@@ -567,6 +572,7 @@ class Engine:
     noda_DTFAC: float = 0.0  # /DT/NODA (0 = not requested)
     noda_DTMIN: float = 0.0
     noda_action: str = ""
+    noda_addmass: float = 0.0  # /DT/NODA third value (%addmass)
     print_n: int = -100
     print_line: int = 55
     vers: int = 0
