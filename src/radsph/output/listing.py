@@ -58,7 +58,7 @@ def cycle_line(cycle: int, t: float, dt: float, kind: str, elem_id: int, err_rat
         err = 99.9
     err = max(-99.9, min(99.9, err))
     s = f"{int(cycle):8d} {fortran_g(t)} {fortran_g(dt)} {str(kind or '')[:5]:<5s} "
-    s += f"{int(elem_id):10d} {err:5.1f}%"
+    s += f"{int(elem_id or 0):10d} {err:5.1f}%"
     for v in (e_int, e_kin, e_rot, w_ext, mass_err, mass, mass_added):
         s += " " + fortran_g(v)
     return s.rstrip()

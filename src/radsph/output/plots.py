@@ -44,6 +44,14 @@ def _plt():
     return plt
 
 
+def _save(plt, fig, out_dir, name: str) -> str:
+    path = os.path.join(str(out_dir), name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 def _safe(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_") or "column"
 
@@ -81,11 +89,7 @@ def plot_columns(csv_path, columns: list[str], out_dir) -> list[str]:
         ax.set_ylabel(name)
         ax.set_title(name)
         ax.grid(True, alpha=0.3)
-        path = os.path.join(str(out_dir), f"{root}_{_safe(name)}.png")
-        fig.tight_layout()
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        written.append(path)
+        written.append(_save(plt, fig, out_dir, f"{root}_{_safe(name)}.png"))
     return written
 
 
@@ -131,11 +135,7 @@ def plot_run(csv_path, out_dir) -> list[str]:
     ax.grid(True, alpha=0.3)
     if present:
         ax.legend()
-    path = os.path.join(str(out_dir), f"{root}_energies.png")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    written.append(path)
+    written.append(_save(plt, fig, out_dir, f"{root}_energies.png"))
     for gid, members in flow_groups(header).items():
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
         for iid, col in members:
@@ -149,11 +149,7 @@ def plot_run(csv_path, out_dir) -> list[str]:
         for a in (a1, a2):
             a.grid(True, alpha=0.3)
             a.legend()
-        path = os.path.join(str(out_dir), f"{root}_sph_flow_{gid}.png")
-        fig.tight_layout()
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        written.append(path)
+        written.append(_save(plt, fig, out_dir, f"{root}_sph_flow_{gid}.png"))
     return written
 
 
