@@ -13,7 +13,7 @@ import os
 import pickle
 from pathlib import Path
 
-from radsph.errors import DeckIssue, DeckError, Where
+from radsph.errors import DeckError, DeckIssue, Where
 
 FORMAT_VERSION = 1
 _FIELDS = ("state", "nodes", "inout", "time", "cycle", "dt", "dt1", "energy",

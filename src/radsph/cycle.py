@@ -23,7 +23,6 @@ One cycle, from t^n to t^{n+1}:
 
 from __future__ import annotations
 
-import os
 import time as wallclock
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -47,27 +46,6 @@ class EnergyBalance:
     error: float = 0.0  # E / (E0 + Wext) - 1
     total_mass: float = 0.0
     mass_error: float = 0.0
-
-
-@dataclass
-class Accounting:
-    """Particle and mass accounting: active + reserve = total, M_active = M0 + in - out."""
-
-    n_active: int = 0
-    n_reserve: int = 0
-    n_total: int = 0
-    m_active: float = 0.0
-    m_initial: float = 0.0
-    m_injected: float = 0.0
-    m_exited: float = 0.0
-    n_injected: int = 0
-    n_exited: int = 0
-
-    def holds(self, rtol: float = 1e-12) -> bool:
-        m_expected = self.m_initial + self.m_injected - self.m_exited
-        scale = max(abs(self.m_initial) + abs(self.m_injected), 1e-300)
-        return (self.n_active + self.n_reserve == self.n_total
-                and abs(self.m_active - m_expected) <= rtol * scale * 10)
 
 
 @dataclass
@@ -95,7 +73,7 @@ class Simulation:
     """A model and its state, advanced cycle by cycle in Radioss order."""
 
     def __init__(self, model: Model, out_dir: str | Path | None = None,
-                 write_outputs: bool = True, progress: bool = True):
+                 write_outputs: bool = True, quiet: bool = True):
         from radsph.boundaries.inout import InOutSet
         from radsph.boundaries.walls.bcs import build_fixed_directions
         from radsph.boundaries.walls.impvel import build_imposed_velocities
@@ -122,7 +100,7 @@ class Simulation:
         self.dt_kind = "SPCEL"
         self.dt_id = 0
         self.energy = EnergyBalance()
-        self.accounting = Accounting()
+        self.accounting = self.inout.accounting(self.state)
         self.work_loads = 0.0  # gravity, /IMPVEL, /RWALL work
         eng = model.engine
         self.dtfac = eng.sph_DTFAC if eng.sph_DTFAC > 0 else (eng.DTFAC or 0.9)
@@ -138,8 +116,7 @@ class Simulation:
             root = deck.stem[:-5] if deck.stem.endswith("_0000") else deck.stem
             self.out_dir = Path(out_dir) if out_dir else deck.parent
             self.out_dir.mkdir(parents=True, exist_ok=True)
-            self.outputs = Outputs(model, self.out_dir, root)
-            self.outputs.progress_enabled = progress
+            self.outputs = Outputs(model, self.out_dir, root, quiet=quiet)
         else:
             self.out_dir = Path(out_dir) if out_dir else Path(model.path).parent
 
@@ -259,24 +236,14 @@ class Simulation:
         e.error = e.total / denom - 1.0 if abs(denom) > 1e-300 else 0.0
         e.total_mass = float(np.sum(s.mass)) + float(np.sum(self.nodes.mass))
 
-        acc = self.accounting
-        acc.n_active = int(np.count_nonzero(act))
-        acc.n_reserve = int(self.state.reserve.count.sum())
-        acc.n_total = self.n_total
-        acc.m_active = float(np.sum(s.mass[act]))
-        acc.m_initial = self.m_initial
-        acc.m_injected = float(self.inout.mass_injected)
-        acc.m_exited = float(self.inout.mass_exited)
-        acc.n_injected = int(self.inout.n_injected)
-        acc.n_exited = int(self.inout.n_exited)
+        try:
+            acc = self.inout.accounting(s)
+        except AssertionError as exc:  # the identity of decisions.md 4 is violated
+            raise SolverStop(f"INTERNAL ACCOUNTING ERROR (a bug in radsph): {exc}",
+                             self.time, self.cycle) from None
+        self.accounting = acc
         m_expected = acc.m_initial + acc.m_injected - acc.m_exited
-        e.mass_error = (acc.m_active - m_expected) / max(abs(m_expected), 1e-300)
-        if acc.n_active + acc.n_reserve != acc.n_total or abs(e.mass_error) > 1e-9:
-            raise SolverStop(
-                "INTERNAL ACCOUNTING ERROR (a bug in radsph): "
-                f"active {acc.n_active} + reserve {acc.n_reserve} != total {acc.n_total} "
-                f"or M_active {acc.m_active:.12g} != {m_expected:.12g}",
-                self.time, self.cycle)
+        e.mass_error = acc.mass_error / max(abs(m_expected), 1e-300)
         self._check_finite()
 
     def _check_finite(self) -> None:
@@ -323,22 +290,8 @@ class Simulation:
         return status, reason
 
 
-def _read_th_csv(path: Path) -> dict[str, np.ndarray]:
-    if not path.exists():
-        return {}
-    import csv
-
-    with open(path, newline="") as fh:
-        rows = list(csv.reader(fh))
-    if not rows:
-        return {}
-    header, data = rows[0], rows[1:]
-    arr = np.array([[float(v) for v in r] for r in data if r]) if data else np.zeros((0, len(header)))
-    return {name: arr[:, k] for k, name in enumerate(header)}
-
-
 def run(path, out=None, threads=None, engine=None, ignore_unsupported=False,
-        progress=False, write_outputs=True, tstop=None, restart=None,
+        quiet=True, write_outputs=True, tstop=None, restart=None,
         checkpoint_every=0, checkpoint_path=None) -> RunResult:
     """Read a deck, run it, return a :class:`RunResult` (see ``radsph.run``).
 
@@ -356,17 +309,17 @@ def run(path, out=None, threads=None, engine=None, ignore_unsupported=False,
     if payload is not None and path is None:
         path = payload["deck"]
     model = read_deck(path, engine=engine, ignore_unsupported=ignore_unsupported)
-    sim = Simulation(model, out, write_outputs=write_outputs, progress=progress)
+    sim = Simulation(model, out, write_outputs=write_outputs, quiet=quiet)
     if payload is not None:
         restore(sim, payload)
     t0 = wallclock.perf_counter()
     status, reason = sim.run(tstop, checkpoint_every, checkpoint_path)
     wall = wallclock.perf_counter() - t0
-    root = sim.outputs.root if sim.outputs is not None else ""
-    th = _read_th_csv(sim.out_dir / f"{root}T01.csv") if write_outputs else {}
+    th = sim.outputs.time_histories() if sim.outputs is not None else {}
     return RunResult(status=status, reason=reason, model=model, state=sim.state,
                      nodes=sim.nodes, out_dir=sim.out_dir, th=th, cycles=sim.cycle,
                      time=sim.time, wall_time=wall, n_particles=sim.accounting.n_active)
+
 
 
 def run_command(args) -> int:
@@ -375,7 +328,7 @@ def run_command(args) -> int:
 
     result = run(args.deck, out=args.out, threads=args.threads, engine=args.engine,
                  ignore_unsupported=args.ignore_unsupported,
-                 progress=not args.quiet and os.isatty(1), restart=args.restart,
+                 quiet=args.quiet, restart=args.restart,
                  checkpoint_every=args.checkpoint_every)
     print(result.reason if result.status else
           f"NORMAL TERMINATION: {result.cycles} cycles, t = {result.time:.6g}, "
