@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from radsph.errors import EXIT_OK, EXIT_SOLVER_STOP, SolverStop
+from radsph.errors import EXIT_INTERNAL, EXIT_OK, EXIT_SOLVER_STOP, SolverStop
 from radsph.model import Model
 from radsph.state import NodeState, ParticleState
 
@@ -85,7 +85,7 @@ class Simulation:
 
         self.model = model
         self.state, self.nodes = build_state(model)
-        self.planes = SymmetryPlanes.from_model(model)
+        self.planes = SymmetryPlanes.from_sphbcs(model.sphbcs)
         self.backend = CpuBackend(self.state, model.sphglo, self.planes)
         self.inout = InOutSet(model, self.state, self.nodes)
         self.gravities = build_gravities(model)
@@ -109,6 +109,7 @@ class Simulation:
         self.n_total = self.state.n
         self.timers: dict[str, float] = {}
         self.outputs = None
+        self._outputs_started = False
         if write_outputs:
             from radsph.output import Outputs
 
@@ -183,7 +184,11 @@ class Simulation:
         self.dt = dt2
         self._balance(dt1)
         if self.outputs is not None:
-            self.outputs.after_cycle(self)
+            if self._outputs_started:
+                self.outputs.after_cycle(self)
+            else:  # the t^n record of the first cycle: listing, TH and frame at t = 0
+                self.outputs.start(self)
+                self._outputs_started = True
         tic = self._timed("output", tic)
 
         # integration
@@ -273,8 +278,9 @@ class Simulation:
         ckpt = Path(checkpoint_path) if checkpoint_path else self.out_dir / "checkpoint.rst"
         status, reason = EXIT_OK, "NORMAL TERMINATION"
         try:
-            if self.outputs is not None:
+            if self.outputs is not None and self.cycle > 0:  # restarted run
                 self.outputs.start(self)
+                self._outputs_started = True
             while self.time < tstop * (1.0 - 1e-12):
                 self.step()
                 if every and self.cycle % every == 0:
@@ -284,6 +290,9 @@ class Simulation:
         except KeyboardInterrupt:
             write_checkpoint(self, ckpt)
             status, reason = 130, f"INTERRUPTED: checkpoint written to {ckpt}"
+        except Exception as exc:  # a bug in radsph: keep the outputs readable, then raise
+            status, reason = EXIT_INTERNAL, f"INTERNAL ERROR: {exc!r}"
+            raise
         finally:
             if self.outputs is not None:
                 self.outputs.finish(self, status, reason)
