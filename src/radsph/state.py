@@ -97,6 +97,9 @@ class MaterialTable:
     eos: np.ndarray        # (M, 9): C0 C1 C2 C3 C4 C5 C6 E0 Psh (C0 as read)
     shear: np.ndarray      # (M,) shear modulus G (LAW1, LAW3), 0 for fluids
     yield_a: np.ndarray    # (M,) LAW3 yield stress a (0: elastic)
+    # (M,) bulk modulus K of the linear EOS P = K mu used by LAW1/LAW3 without /EOS
+    # (optional: the backend uses it where the ``eos`` row is all zero; or put K in C1).
+    bulk: np.ndarray | None = None
 
 
 @dataclass
@@ -124,10 +127,28 @@ class NeighbourLists:
 
 @dataclass
 class GhostSet:
-    """Ghost particles of /SPHBCS planes: owner row, plane index, and their state."""
+    """Ghost particles of /SPHBCS planes: owner row, plane index, and their state.
+
+    Ghost ``g`` has the extended index ``N + g``.  Scalars (m, h, rho, rho_old, c, div v,
+    |rot v|, alpha) are the owner's and are read through ``owner``; the mirrored
+    quantities are stored here (radioss_walls_outputs.md 1.5): position ``x``,
+    velocity ``v``, stress ``sig`` (SLIDE: R sig R, TIED: sig), ``dalpha`` (R dalpha),
+    order-1 matrix ``B`` (R B R, decisions.md defect 6) and the force ``a`` used by the
+    conservative smoothing (SLIDE: R F, TIED: -F).
+    """
 
     owner: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     plane: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
+    x: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    v: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    sig: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))
+    dalpha: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    B: np.ndarray = field(default_factory=lambda: np.zeros((0, 9)))
+    a: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+
+    @property
+    def n(self) -> int:
+        return int(self.owner.shape[0])
 
 
 @dataclass

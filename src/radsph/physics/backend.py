@@ -1,0 +1,366 @@
+"""``CpuBackend``: the one interface between the cycle and the SPH kernels.
+
+See docs/ARCHITECTURE.md, "Compute backend interface".  All methods work in place on a
+``ParticleState``; only rows with ``active == 1`` are computed; every kernel is a Numba
+gather over the sorted neighbour lists (one writer per row, fixed summation order), so the
+results are bit-identical for any thread count.  The backend keeps no reference to state
+arrays between calls (``resort`` replaces them); it owns scratch arrays sized to ``N``.
+
+Call order within a cycle (radioss_sph_inout.md 2.3, radioss_walls_outputs.md 0)::
+
+    if backend.need_resort(state): backend.resort(state)   # need_resort also rebounds
+    backend.classify(state); backend.update_ghosts(state)
+    backend.correction(state); backend.density(state, dt1); backend.material(state, dt1)
+    backend.mirror_ghost_stress(state); backend.forces(state)
+    backend.smoothing_length(state, dt1)
+    dt, row = backend.time_step(state, dtfac)
+    backend.conservative_smoothing(state, dt12)    # every cycle (also books viscous work)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..errors import SolverStop
+from ..state import GhostSet, ParticleState
+from . import ghosts as gh
+from .correction import correction_kernel
+from .density import density_kernel
+from .forces import forces_kernel, stab_tensor_kernel
+from .materials import material_kernel
+from .neighbours import (
+    build_candidates,
+    cell_grid,
+    cell_permutation,
+    count_true,
+    fill_true,
+    need_resort_kernel,
+)
+from .smoothing import smoothing_kernel
+from .smoothing_length import h_update_kernel
+from .timestep import argmin_serial, dt_kernel
+
+
+@njit(cache=True)
+def _sum_active(values, weights, active):
+    s = 0.0
+    for i in range(values.shape[0]):
+        if active[i] == 1:
+            s += values[i] * weights[i]
+    return s
+
+
+@njit(cache=True)
+def _kinetic(v, mass, active):
+    s = 0.0
+    for i in range(v.shape[0]):
+        if active[i] == 1:
+            s += 0.5 * mass[i] * (v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1] + v[i, 2] * v[i, 2])
+    return s
+
+
+@njit(parallel=True, cache=True)
+def _book_work(wfvis, pvis, active, dt12):
+    for i in prange(wfvis.shape[0]):
+        if active[i] == 1:
+            wfvis[i] += pvis[i] * dt12
+
+
+def _sphglo_get(sphglo, name, default):
+    if sphglo is None:
+        return default
+    if isinstance(sphglo, dict):
+        return sphglo.get(name, default)
+    return getattr(sphglo, name, default)
+
+
+class CpuBackend:
+    """Numba CPU implementation of the compute backend.
+
+    ``CpuBackend(state, sphglo, planes)``: ``sphglo`` is the ``/SPHGLO`` record
+    (``Alpha_sort``, ``Lneigh``, ``Nneigh``; None gives the defaults 0.25 / 120 / 240),
+    ``planes`` a ``ghosts.SymmetryPlanes`` (None or empty: no ghost).  ``state.parts`` and
+    ``state.materials`` must be set.
+
+    Methods:
+
+    * ``need_resort(state) -> bool``: first reflects back the active particles that crossed a
+      plane (walls 1.6, for every ``Ilev``, decisions.md 9), then applies the re-sort test of
+      sec. 2.4 (always True before the first re-sort or when a row became active).
+    * ``resort(state)``: permutes the rows into cell order (``state.permute``; the
+      permutation is kept in ``self.last_perm``, new row k = old row perm[k]), selects the
+      ghosts, builds the candidate CSR (real then ghost extended indices), stores
+      ``x_sort``, ``h_sort``.
+    * ``classify(state)``: refreshes ghost positions, builds the true-neighbour CSR
+      (``r < h_i + h_j``, active), reduces h of rows with more than ``Lneigh`` neighbours.
+    * ``update_ghosts(state)``: ghost x and v from their owners.
+    * ``correction(state)``: alpha, dalpha, B (Order -1/0/1), mirrored onto the ghosts.
+    * ``density(state, dt1)``: ``rho_old = rho``; grad_v, divv, rotv, mumax; continuity rho.
+    * ``material(state, dt1)``: deviatoric stress (LAW6/LAW1/LAW3), energy-implicit EOS,
+      ``eint``, ``sig``, ``c``.
+    * ``mirror_ghost_stress(state)``: ghost stress (call after the outlet pressure).
+    * ``forces(state)``: ``state.a`` = SPH internal forces (overwritten, not divided by m),
+      the viscous power of the cycle in ``self.pvis``.
+    * ``smoothing_length(state, dt1)``: h update (raises ``SolverStop`` on ``h < 1e-20``).
+    * ``conservative_smoothing(state, dt12)``: books the viscous work
+      ``wfvis += pvis DT12``, then adds the smoothing forces to ``state.a``.
+    * ``time_step(state, dtfac) -> (dt, row)``: ``dtfac`` a float or an array per part;
+      per-particle steps are left in ``self.dt_particle``.
+    * ``internal_energy(state)``: sum of ``eint vol0``; ``kinetic_energy(state)``: sum of
+      ``m |v|^2 / 2`` with ``state.v`` = v^{n-1/2} (as Radioss prints it); both over active
+      rows, serial sums.  ``viscous_work(state)``: sum of ``wfvis`` (<= 0).
+    """
+
+    def __init__(self, state: ParticleState, sphglo=None, planes: gh.SymmetryPlanes | None = None):
+        self.alpha_sort = float(_sphglo_get(sphglo, "Alpha_sort", 0.25))
+        self.lneigh = int(_sphglo_get(sphglo, "Lneigh", 120))
+        self.nneigh = max(int(_sphglo_get(sphglo, "Nneigh", 240)), 1)
+        self.planes = planes if planes is not None else gh.SymmetryPlanes()
+        self.last_perm: np.ndarray | None = None
+        self._ghost_of = np.zeros((self.planes.n, 0), np.int64)
+        self._sorted = np.zeros(0, np.uint8)
+        self._nbr_buf = np.zeros(0, np.int32)
+        self._grstab = np.zeros((0, 6))
+        self._n = -1
+        self._tables(state)
+        self._alloc(state.n)
+
+    # ------------------------------------------------------------------ helpers
+    def _tables(self, state: ParticleState) -> None:
+        parts = state.parts
+        mats = state.materials
+        if parts is None or mats is None:
+            raise ValueError("CpuBackend: state.parts and state.materials must be set")
+        self.order_tab = np.ascontiguousarray(parts.order, np.int64)
+        self.mat_of_part = np.ascontiguousarray(parts.mat, np.int64)
+        self.qa_tab = np.ascontiguousarray(parts.qa, float)
+        self.qb_tab = np.ascontiguousarray(parts.qb, float)
+        self.acs_tab = np.ascontiguousarray(parts.alpha_cs, float)
+        self.xi_tab = np.ascontiguousarray(parts.xi_stab, float)
+        self.h_dil = np.ascontiguousarray(parts.h_dil, float)
+        self.h_1d = np.ascontiguousarray(parts.h_1D, np.int64)
+        self.hmin = np.ascontiguousarray(parts.hmin, float)
+        self.hmax = np.ascontiguousarray(parts.hmax, float)
+        self.law = np.ascontiguousarray(mats.law, np.int64)
+        self.rho_ref = np.ascontiguousarray(mats.rho_ref, float)
+        self.nu_visc = np.ascontiguousarray(mats.nu_visc, float)
+        self.pmin = np.ascontiguousarray(mats.pmin, float)
+        self.shear = np.ascontiguousarray(mats.shear, float)
+        self.yield_a = np.ascontiguousarray(mats.yield_a, float)
+        eos = np.array(mats.eos, float).reshape(-1, 9)
+        bulk = getattr(mats, "bulk", None)
+        if bulk is not None:
+            bulk = np.asarray(bulk, float)
+            for m in range(eos.shape[0]):
+                if self.law[m] in (1, 3) and not np.any(eos[m]) and bulk[m] > 0:
+                    eos[m, 1] = bulk[m]   # linear EOS P = K mu
+        self.eos = np.ascontiguousarray(eos)
+        self.use_stab = bool(np.any(self.xi_tab > 0.0))
+        self.use_cs = bool(np.any(self.acs_tab != 0.0))
+
+    def _alloc(self, n: int) -> None:
+        if n == self._n:
+            return
+        self._n = n
+        self.pvis = np.zeros(n)
+        self.dpnear = np.zeros(n)
+        self.dt_particle = np.full(n, np.inf)
+        self._count = np.zeros(n, np.int64)
+        self._hred = np.zeros(n)
+        self._flag = np.zeros(n, np.int64)
+        self._fcopy = np.zeros((n, 3))
+        self._rstab = np.zeros((n, 6))
+        self._sstab = np.zeros(n)
+        self._hit = np.zeros(n, np.int64)
+        if self._sorted.shape[0] != n:
+            self._sorted = np.zeros(n, np.uint8)
+
+    def _g(self, state: ParticleState) -> GhostSet:
+        return state.ghosts
+
+    # ------------------------------------------------------------------ neighbours
+    def rebound(self, state: ParticleState) -> int:
+        """Reflect active particles that crossed a plane; returns how many were hit."""
+        if self.planes.n == 0:
+            return 0
+        self._alloc(state.n)
+        p = self.planes
+        gh.rebound(state.x, state.v, state.sig, state.h, state.active, p.origin, p.normal,
+                   p.tied, self._hit)
+        return int(np.count_nonzero(self._hit))
+
+    def need_resort(self, state: ParticleState) -> bool:
+        """Rebound crossed particles, then the re-sort criterion of sec. 2.4."""
+        self._alloc(state.n)
+        self.rebound(state)
+        if self._sorted.shape[0] != state.n or state.neighbours.cand_start.shape[0] != state.n + 1:
+            return True
+        return bool(need_resort_kernel(state.x, state.x_sort, state.h, state.h_sort,
+                                       state.active, self._sorted,
+                                       np.sqrt(1.0 + self.alpha_sort)))
+
+    def resort(self, state: ParticleState) -> np.ndarray:
+        """Cell-order permutation of rows, ghosts and candidate lists; returns the perm."""
+        self._alloc(state.n)
+        size, lo, dims, keys = cell_grid(state.x, state.h, state.active, self.alpha_sort)
+        perm = cell_permutation(keys)
+        state.permute(perm)
+        self.last_perm = perm
+        keys = keys[perm]
+        owner, plane, ghost_of = gh.select_ghost_owners(state.x, state.h, state.active,
+                                                        self.planes, self.alpha_sort)
+        ng = owner.shape[0]
+        state.ghosts = GhostSet(owner=owner, plane=plane, x=np.zeros((ng, 3)),
+                                v=np.zeros((ng, 3)), sig=np.zeros((ng, 6)),
+                                dalpha=np.zeros((ng, 3)), B=np.zeros((ng, 9)),
+                                a=np.zeros((ng, 3)))
+        self._ghost_of = ghost_of
+        self._grstab = np.zeros((ng, 6))
+        self.update_ghosts(state)
+        cs, cand = build_candidates(state.x, state.h, state.active, self.alpha_sort,
+                                    self.nneigh, ghost_of, state.ghosts.x, owner,
+                                    grid=(size, lo, dims, keys))
+        state.neighbours.cand_start = cs
+        state.neighbours.cand = cand
+        if self._nbr_buf.shape[0] < cand.shape[0]:
+            self._nbr_buf = np.zeros(int(cand.shape[0] * 1.2) + 16, np.int32)
+        state.x_sort[:] = state.x
+        state.h_sort[:] = state.h
+        self._sorted = state.active.copy()
+        return perm
+
+    def classify(self, state: ParticleState) -> None:
+        """True neighbours every cycle, with the Lneigh h reduction (sec. 2.4)."""
+        self._alloc(state.n)
+        g = self._g(state)
+        p = self.planes
+        if g.n:
+            gh.ghost_positions(state.x, g.owner, g.plane, p.origin, p.normal, g.x)
+        nb = state.neighbours
+        count_true(nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner,
+                   self.lneigh, self._count, self._hred)
+        if np.any(self._hred < state.h):
+            state.h[:] = self._hred
+            count_true(nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner,
+                       0, self._count, self._hred)
+        start = np.zeros(state.n + 1, np.int64)
+        np.cumsum(self._count, out=start[1:])
+        nbr = self._nbr_buf[:int(start[-1])]
+        fill_true(nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner,
+                  start, nbr, self.dpnear)
+        nb.nbr_start = start
+        nb.nbr = nbr
+
+    def update_ghosts(self, state: ParticleState) -> None:
+        """Ghost positions and velocities from their owners (every cycle)."""
+        g = self._g(state)
+        if g.n == 0:
+            return
+        p = self.planes
+        gh.ghost_positions(state.x, g.owner, g.plane, p.origin, p.normal, g.x)
+        gh.ghost_vectors(state.v, g.owner, g.plane, p.normal, p.tied, True, g.v)
+
+    # ------------------------------------------------------------------ physics
+    def correction(self, state: ParticleState) -> None:
+        """Kernel correction alpha, dalpha, B (sec. 2.6); ghosts get R dalpha, R B R."""
+        g = self._g(state)
+        nb = state.neighbours
+        correction_kernel(nb.nbr_start, nb.nbr, state.x, g.x, g.owner, state.h, state.rho,
+                          state.mass, state.active, state.part, self.order_tab, state.alpha,
+                          state.dalpha, state.B)
+        if g.n:
+            p = self.planes
+            gh.ghost_vectors(state.dalpha, g.owner, g.plane, p.normal, p.tied, False, g.dalpha)
+            gh.ghost_matrices(state.B, g.owner, g.plane, p.normal, g.B)
+
+    def density(self, state: ParticleState, dt1: float) -> None:
+        """rho_old, velocity gradient, div v, |rot v|, mu_max and continuity rho (2.7)."""
+        g = self._g(state)
+        nb = state.neighbours
+        state.rho_old[:] = state.rho
+        density_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
+                       state.rho_old, state.mass, state.active, state.alpha, state.dalpha,
+                       state.B, float(dt1), state.grad_v, state.divv, state.rotv, state.mumax,
+                       state.rho)
+
+    def material(self, state: ParticleState, dt1: float) -> None:
+        """Stress, energy-implicit EOS, eint and sound speed (2.8)."""
+        material_kernel(state.active, state.part, self.mat_of_part, self.law, self.rho_ref,
+                        self.nu_visc, self.pmin, self.eos, self.shear, self.yield_a, state.rho,
+                        state.rho_old, state.vol0, state.grad_v, float(dt1), state.sig,
+                        state.eint, state.c)
+
+    def mirror_ghost_stress(self, state: ParticleState) -> None:
+        """Ghost stress R sig R (SLIDE) or sig (TIED)."""
+        g = self._g(state)
+        if g.n:
+            p = self.planes
+            gh.ghost_stress(state.sig, g.owner, g.plane, p.normal, p.tied, g.sig)
+
+    def forces(self, state: ParticleState) -> None:
+        """state.a = SPH internal forces (2.9), viscous power in self.pvis."""
+        self._alloc(state.n)
+        g = self._g(state)
+        nb = state.neighbours
+        if self.use_stab:
+            stab_tensor_kernel(state.sig, state.active, state.part, self.xi_tab, self.dpnear,
+                               self._rstab, self._sstab)
+            if g.n:
+                p = self.planes
+                gh.ghost_stress(self._rstab, g.owner, g.plane, p.normal, p.tied, self._grstab)
+        grstab = self._grstab if self._grstab.shape[0] == g.n else np.zeros((g.n, 6))
+        forces_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
+                      state.rho, state.mass, state.c, state.divv, state.rotv, state.alpha,
+                      state.dalpha, state.B, state.sig, g.dalpha, g.B, g.sig, state.part,
+                      self.qa_tab, self.qb_tab, state.active, self.use_stab, self._rstab,
+                      grstab, self._sstab, state.a, self.pvis)
+
+    def smoothing_length(self, state: ParticleState, dt1: float) -> None:
+        """h <- h (1 + div v DT1 k), h_1D = 3 bounds (2.11)."""
+        self._alloc(state.n)
+        h_update_kernel(state.active, state.part, self.h_dil, self.h_1d, self.hmin, self.hmax,
+                        state.h0, state.divv, float(dt1), state.h, self._flag)
+        bad = np.flatnonzero(self._flag)
+        if bad.size:
+            i = int(bad[0])
+            raise SolverStop(f"ERROR 174: NULL DIAMETER FOR SPH PARTICLE ID={state.node_id[i]}",
+                             time=state.time, cycle=state.cycle)
+
+    def conservative_smoothing(self, state: ParticleState, dt12: float) -> None:
+        """Book the viscous work, then the conservative smoothing of the forces (2.10)."""
+        dt12 = float(dt12)
+        _book_work(state.wfvis, self.pvis, state.active, dt12)
+        if not self.use_cs or dt12 <= 0.0:
+            return
+        g = self._g(state)
+        nb = state.neighbours
+        self._fcopy[:] = state.a
+        if g.n:
+            p = self.planes
+            gh.ghost_vectors(self._fcopy, g.owner, g.plane, p.normal, p.tied, True, g.a)
+        smoothing_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
+                         state.rho, state.mass, state.alpha, state.active, state.part,
+                         self.order_tab, self.acs_tab, self._fcopy, g.a, dt12, state.a)
+
+    def time_step(self, state: ParticleState, dtfac) -> tuple[float, int]:
+        """Per-particle dt (2.12), minimum and its row (-1 if no active row)."""
+        self._alloc(state.n)
+        fac = np.broadcast_to(np.asarray(dtfac, float), self.qa_tab.shape).copy()
+        dt_kernel(state.active, state.part, self.mat_of_part, self.nu_visc, self.qa_tab,
+                  self.qb_tab, fac, state.h, state.c, state.mumax, self.dt_particle)
+        dt, row = argmin_serial(self.dt_particle)
+        return float(dt), int(row)
+
+    # ------------------------------------------------------------------ energies
+    def internal_energy(self, state: ParticleState) -> float:
+        """Sum of eint * vol0 over active rows."""
+        return float(_sum_active(state.eint, state.vol0, state.active))
+
+    def kinetic_energy(self, state: ParticleState) -> float:
+        """Sum of m |v|^2 / 2 over active rows, with v = state.v (v^{n-1/2})."""
+        return float(_kinetic(state.v, state.mass, state.active))
+
+    def viscous_work(self, state: ParticleState) -> float:
+        """Cumulated artificial-viscosity work (sum of wfvis over active rows, <= 0)."""
+        return float(_sum_active(state.wfvis, np.ones(state.n), state.active))

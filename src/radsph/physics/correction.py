@@ -1,0 +1,111 @@
+"""Kernel correction, Order -1 / 0 / 1 (radioss_sph_inout.md 2.6).
+
+For every active ``i`` over its true neighbours ``j`` (ghosts included), with
+``V_j = m_j / rho_j`` (current density) and ``g = grad_i W_ij``:
+
+* Order -1: ``alpha = 1``, ``grad alpha = 0``, ``B = 0``.
+* Order 0 (Shepard): ``S_i = V_i W(0, h_i) + sum_j V_j W_ij``, ``alpha_i = 1/S_i``,
+  ``grad alpha_i = -alpha_i^2 sum_j V_j g``.
+* Order 1: ``L_ab = sum_j V_j g_a (x_i - x_j)_b``, ``B_i = -L^-1`` (adjugate/determinant),
+  ``alpha = 0``, ``grad alpha = 0``.  A singular ``L`` (``|det L| < 1e-8``, an isolated
+  particle) falls back to Order -1.  The accumulators are zeroed first (decisions.md,
+  defect 3); the smoothing coefficients ``WACOMP(2:4)`` are not formed because Order 1
+  gives ``alpha = 0`` and so no smoothing.
+
+The corrected gradient used everywhere is ``G_i = alpha_i g + W grad alpha_i + B_i g``
+(B = 0 for orders -1 and 0).  Units: alpha [-], grad alpha [L^-1], B [-].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from .kernel import kernel_self, kernel_w_dw
+
+DET_MIN = 1e-8
+
+
+@njit(parallel=True, cache=True)
+def correction_kernel(nbr_start, nbr, x, gx, gowner, h, rho, mass, active, part, order_tab,
+                      alpha, dalpha, bmat):
+    n = x.shape[0]
+    for i in prange(n):
+        if active[i] != 1:
+            continue
+        order = order_tab[part[i]]
+        for a in range(3):
+            dalpha[i, a] = 0.0
+        for a in range(9):
+            bmat[i, a] = 0.0
+        alpha[i] = 1.0
+        if order < 0:
+            continue
+        s = mass[i] / rho[i] * kernel_self(h[i])
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        l00 = 0.0
+        l01 = 0.0
+        l02 = 0.0
+        l10 = 0.0
+        l11 = 0.0
+        l12 = 0.0
+        l20 = 0.0
+        l21 = 0.0
+        l22 = 0.0
+        for p in range(nbr_start[i], nbr_start[i + 1]):
+            j = nbr[p]
+            if j < n:
+                o = j
+                d0 = x[i, 0] - x[j, 0]
+                d1 = x[i, 1] - x[j, 1]
+                d2 = x[i, 2] - x[j, 2]
+            else:
+                o = gowner[j - n]
+                d0 = x[i, 0] - gx[j - n, 0]
+                d1 = x[i, 1] - gx[j - n, 1]
+                d2 = x[i, 2] - gx[j - n, 2]
+            r = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            w, dw = kernel_w_dw(r, 0.5 * (h[i] + h[o]))
+            vj = mass[o] / rho[o]
+            if order == 0:
+                s += vj * w
+                g0 += vj * dw * d0
+                g1 += vj * dw * d1
+                g2 += vj * dw * d2
+            else:
+                f = vj * dw
+                l00 += f * d0 * d0
+                l01 += f * d0 * d1
+                l02 += f * d0 * d2
+                l10 += f * d1 * d0
+                l11 += f * d1 * d1
+                l12 += f * d1 * d2
+                l20 += f * d2 * d0
+                l21 += f * d2 * d1
+                l22 += f * d2 * d2
+        if order == 0:
+            al = 1.0 / s
+            alpha[i] = al
+            dalpha[i, 0] = -al * al * g0
+            dalpha[i, 1] = -al * al * g1
+            dalpha[i, 2] = -al * al * g2
+        else:
+            c00 = l11 * l22 - l12 * l21
+            c01 = l12 * l20 - l10 * l22
+            c02 = l10 * l21 - l11 * l20
+            det = l00 * c00 + l01 * c01 + l02 * c02
+            if abs(det) < DET_MIN:
+                continue   # isolated particle: raw kernel
+            inv = -1.0 / det   # B = -L^-1 = -adj(L)^T / det
+            alpha[i] = 0.0
+            bmat[i, 0] = inv * c00
+            bmat[i, 1] = inv * (l02 * l21 - l01 * l22)
+            bmat[i, 2] = inv * (l01 * l12 - l02 * l11)
+            bmat[i, 3] = inv * c01
+            bmat[i, 4] = inv * (l00 * l22 - l02 * l20)
+            bmat[i, 5] = inv * (l02 * l10 - l00 * l12)
+            bmat[i, 6] = inv * c02
+            bmat[i, 7] = inv * (l01 * l20 - l00 * l21)
+            bmat[i, 8] = inv * (l00 * l11 - l01 * l10)

@@ -1,0 +1,219 @@
+"""Internal forces (radioss_sph_inout.md 2.9; ghosts: radioss_walls_outputs.md 1.5).
+
+For every active ``i`` and true neighbour ``j`` (``g = grad_i W_ij``, ``h_ij = (h_i+h_j)/2``,
+``V = m/rho`` with the current density):
+
+    G_i = alpha_i g + W grad alpha_i + B_i g
+    G_j = -alpha_j g + W grad alpha_j - B_j g            (ghost: grad alpha', R B R)
+    F_i += V_i V_j (sig_i G_i - sig_j G_j)                                 stress
+    mu  = min(0, h_ij (v_i - v_j).(x_i - x_j)/(r^2 + 0.01 h_ij^2)) (f_i + f_j)/2,
+          f = |div v| / (|div v| + |rot v|)
+    Pi  = (qa mu^2 - qb c_bar mu) 2/(rho_i + rho_j),   c_bar = (c_i + c_j)/2
+    F_v = -m_i m_j Pi (G_i - G_j)/2,    F_i += F_v                         viscosity
+    P_vis,i += min(0, F_v.(v_i - v_j)/2)     viscous power [M L^2 T^-3]
+    Xi_Stab > 0: F_i += V_i V_j w^4 (S_i + S_j)/2 (R_i G_i - R_j G_j),  w = W_ij h_ij^3,
+          R = -sum_k max(0, sigma_k) e_k e_k^T,  S = Xi_Stab / W1(dp)^4 (W1: kernel at H = 1,
+          dp = min_j r/h_ij, or 2/3 without neighbour)
+
+``qa``, ``qb`` are the means of the two particles' part values (equal within a part; the
+mean keeps the pair force antisymmetric across parts).  Output: forces [M L T^-2]
+(``state.a`` is overwritten, not divided by m).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from .kernel import kernel_w, kernel_w_dw
+
+
+@njit(cache=True)
+def _eig_sym3(s, vals, vecs):
+    """Jacobi eigen-decomposition of a Voigt symmetric 3x3 (fixed sweeps, deterministic)."""
+    a = np.empty((3, 3))
+    a[0, 0] = s[0]
+    a[1, 1] = s[1]
+    a[2, 2] = s[2]
+    a[0, 1] = a[1, 0] = s[3]
+    a[1, 2] = a[2, 1] = s[4]
+    a[0, 2] = a[2, 0] = s[5]
+    for p in range(3):
+        for q in range(3):
+            vecs[p, q] = 1.0 if p == q else 0.0
+    for _sweep in range(30):
+        off = a[0, 1] ** 2 + a[0, 2] ** 2 + a[1, 2] ** 2
+        scale = a[0, 0] ** 2 + a[1, 1] ** 2 + a[2, 2] ** 2
+        if off <= 1e-30 * scale or off == 0.0:
+            break
+        for p in range(2):
+            for q in range(p + 1, 3):
+                if a[p, q] == 0.0:
+                    continue
+                theta = (a[q, q] - a[p, p]) / (2.0 * a[p, q])
+                t = np.sign(theta) / (abs(theta) + np.sqrt(theta * theta + 1.0))
+                if theta == 0.0:
+                    t = 1.0
+                cs = 1.0 / np.sqrt(t * t + 1.0)
+                sn = t * cs
+                for k in range(3):
+                    akp = a[k, p]
+                    akq = a[k, q]
+                    a[k, p] = cs * akp - sn * akq
+                    a[k, q] = sn * akp + cs * akq
+                for k in range(3):
+                    apk = a[p, k]
+                    aqk = a[q, k]
+                    a[p, k] = cs * apk - sn * aqk
+                    a[q, k] = sn * apk + cs * aqk
+                for k in range(3):
+                    vkp = vecs[k, p]
+                    vkq = vecs[k, q]
+                    vecs[k, p] = cs * vkp - sn * vkq
+                    vecs[k, q] = sn * vkp + cs * vkq
+    for k in range(3):
+        vals[k] = a[k, k]
+
+
+@njit(parallel=True, cache=True)
+def stab_tensor_kernel(sig, active, part, xi_tab, dpnear, rstab, sstab):
+    """Tensile-stability stress ``R_i`` (Voigt) and factor ``S_i`` (spstab.F)."""
+    n = sig.shape[0]
+    for i in prange(n):
+        for a in range(6):
+            rstab[i, a] = 0.0
+        sstab[i] = 0.0
+        xi = xi_tab[part[i]]
+        if active[i] != 1 or xi <= 0.0:
+            continue
+        vals = np.empty(3)
+        vecs = np.empty((3, 3))
+        _eig_sym3(sig[i], vals, vecs)
+        for k in range(3):
+            lam = -max(0.0, vals[k])
+            e0 = vecs[0, k]
+            e1 = vecs[1, k]
+            e2 = vecs[2, k]
+            rstab[i, 0] += lam * e0 * e0
+            rstab[i, 1] += lam * e1 * e1
+            rstab[i, 2] += lam * e2 * e2
+            rstab[i, 3] += lam * e0 * e1
+            rstab[i, 4] += lam * e1 * e2
+            rstab[i, 5] += lam * e0 * e2
+        dp = dpnear[i] if dpnear[i] > 0.0 else 2.0 / 3.0
+        w1 = kernel_w(dp, 1.0)
+        sstab[i] = xi / (w1 * w1 * w1 * w1)
+
+
+@njit(parallel=True, cache=True)
+def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, c, divv, rotv,
+                  alpha, dalpha, bmat, sig, gdalpha, gb, gsig, part, qa_tab, qb_tab,
+                  active, use_stab, rstab, grstab, sstab, force, pvis):
+    n = x.shape[0]
+    for i in prange(n):
+        force[i, 0] = 0.0
+        force[i, 1] = 0.0
+        force[i, 2] = 0.0
+        pvis[i] = 0.0
+        if active[i] != 1:
+            continue
+        f0 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        pw = 0.0
+        vi = mass[i] / rho[i]
+        si = sig[i]
+        bi = bmat[i]
+        ai = alpha[i]
+        qai = qa_tab[part[i]]
+        qbi = qb_tab[part[i]]
+        adiv = abs(divv[i])
+        den = adiv + rotv[i]
+        swi = adiv / den if den > 0.0 else 0.0
+        for p in range(nbr_start[i], nbr_start[i + 1]):
+            j = nbr[p]
+            if j < n:
+                o = j
+                d0 = x[i, 0] - x[j, 0]
+                d1 = x[i, 1] - x[j, 1]
+                d2 = x[i, 2] - x[j, 2]
+                u0 = v[i, 0] - v[j, 0]
+                u1 = v[i, 1] - v[j, 1]
+                u2 = v[i, 2] - v[j, 2]
+                da = dalpha[j]
+                bj = bmat[j]
+                sj = sig[j]
+                rj = rstab[j]
+            else:
+                g = j - n
+                o = gowner[g]
+                d0 = x[i, 0] - gx[g, 0]
+                d1 = x[i, 1] - gx[g, 1]
+                d2 = x[i, 2] - gx[g, 2]
+                u0 = v[i, 0] - gv[g, 0]
+                u1 = v[i, 1] - gv[g, 1]
+                u2 = v[i, 2] - gv[g, 2]
+                da = gdalpha[g]
+                bj = gb[g]
+                sj = gsig[g]
+                rj = grstab[g]
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            hij = 0.5 * (h[i] + h[o])
+            w, dw = kernel_w_dw(np.sqrt(r2), hij)
+            g0 = dw * d0
+            g1 = dw * d1
+            g2 = dw * d2
+            aj = alpha[o]
+            gi0 = ai * g0 + w * dalpha[i, 0] + bi[0] * g0 + bi[1] * g1 + bi[2] * g2
+            gi1 = ai * g1 + w * dalpha[i, 1] + bi[3] * g0 + bi[4] * g1 + bi[5] * g2
+            gi2 = ai * g2 + w * dalpha[i, 2] + bi[6] * g0 + bi[7] * g1 + bi[8] * g2
+            gj0 = -aj * g0 + w * da[0] - (bj[0] * g0 + bj[1] * g1 + bj[2] * g2)
+            gj1 = -aj * g1 + w * da[1] - (bj[3] * g0 + bj[4] * g1 + bj[5] * g2)
+            gj2 = -aj * g2 + w * da[2] - (bj[6] * g0 + bj[7] * g1 + bj[8] * g2)
+            vv = vi * mass[o] / rho[o]
+            t0 = ((si[0] * gi0 + si[3] * gi1 + si[5] * gi2)
+                  - (sj[0] * gj0 + sj[3] * gj1 + sj[5] * gj2))
+            t1 = ((si[3] * gi0 + si[1] * gi1 + si[4] * gi2)
+                  - (sj[3] * gj0 + sj[1] * gj1 + sj[4] * gj2))
+            t2 = ((si[5] * gi0 + si[4] * gi1 + si[2] * gi2)
+                  - (sj[5] * gj0 + sj[4] * gj1 + sj[2] * gj2))
+            f0 += vv * t0
+            f1 += vv * t1
+            f2 += vv * t2
+            if use_stab:
+                ss = 0.5 * (sstab[i] + sstab[o])
+                if ss > 0.0:
+                    ri = rstab[i]
+                    ww = w * hij * hij * hij
+                    ww = ww * ww
+                    k = vv * ww * ww * ss
+                    f0 += k * ((ri[0] * gi0 + ri[3] * gi1 + ri[5] * gi2)
+                               - (rj[0] * gj0 + rj[3] * gj1 + rj[5] * gj2))
+                    f1 += k * ((ri[3] * gi0 + ri[1] * gi1 + ri[4] * gi2)
+                               - (rj[3] * gj0 + rj[1] * gj1 + rj[4] * gj2))
+                    f2 += k * ((ri[5] * gi0 + ri[4] * gi1 + ri[2] * gi2)
+                               - (rj[5] * gj0 + rj[4] * gj1 + rj[2] * gj2))
+            mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
+            if mu < 0.0:
+                adj = abs(divv[o])
+                denj = adj + rotv[o]
+                swj = adj / denj if denj > 0.0 else 0.0
+                mu *= 0.5 * (swi + swj)
+                qa = 0.5 * (qai + qa_tab[part[o]])
+                qb = 0.5 * (qbi + qb_tab[part[o]])
+                cb = 0.5 * (c[i] + c[o])
+                pi_ij = (qa * mu * mu - qb * cb * mu) * 2.0 / (rho[i] + rho[o])
+                k = -0.5 * mass[i] * mass[o] * pi_ij
+                fv0 = k * (gi0 - gj0)
+                fv1 = k * (gi1 - gj1)
+                fv2 = k * (gi2 - gj2)
+                f0 += fv0
+                f1 += fv1
+                f2 += fv2
+                pp = 0.5 * (fv0 * u0 + fv1 * u1 + fv2 * u2)
+                if pp < 0.0:
+                    pw += pp
+        force[i, 0] = f0
+        force[i, 1] = f1
+        force[i, 2] = f2
+        pvis[i] = pw

@@ -1,0 +1,82 @@
+"""Cubic B-spline kernel, 3-D normalisation (radioss_sph_inout.md 2.5).
+
+With ``H = h_ij = (h_i + h_j)/2`` and ``q = r/H`` (support ``r < 2H = h_i + h_j``)::
+
+    W(r, H) = (1 - 1.5 q^2 + 0.75 q^3) / (pi H^3)      q <= 1
+            = 0.25 (2 - q)^3 / (pi H^3)                 1 < q <= 2
+            = 0                                          q > 2
+
+    grad_i W = (W'(r)/r) (x_i - x_j),
+    W'/r = (-3 + 2.25 q) / (pi H^5)                      q <= 1  (finite at r = 0)
+         = -0.75 (2 - q)^2 / (pi H^4 r)                  1 < q <= 2
+
+Units: ``W`` [L^-3], ``W'/r`` [L^-5].  The self value ``W(0, h_i) = 1/(pi h_i^3)`` uses
+``h_i`` alone.  There is no 1-D or 2-D normalisation.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+INV_PI = 1.0 / math.pi
+
+
+@njit(cache=True, inline="always")
+def kernel_w_dw(r, hij):
+    """Return ``(W, W'/r)`` of the cubic spline for distance ``r`` and ``H = hij``."""
+    q = r / hij
+    h3 = hij * hij * hij
+    if q <= 1.0:
+        w = (1.0 - 1.5 * q * q + 0.75 * q * q * q) * INV_PI / h3
+        dw = (-3.0 + 2.25 * q) * INV_PI / (h3 * hij * hij)
+    elif q <= 2.0:
+        t = 2.0 - q
+        w = 0.25 * t * t * t * INV_PI / h3
+        dw = -0.75 * t * t * INV_PI / (h3 * hij * r)
+    else:
+        w = 0.0
+        dw = 0.0
+    return w, dw
+
+
+@njit(cache=True, inline="always")
+def kernel_w(r, hij):
+    """``W(r, H)`` only."""
+    q = r / hij
+    h3 = hij * hij * hij
+    if q <= 1.0:
+        return (1.0 - 1.5 * q * q + 0.75 * q * q * q) * INV_PI / h3
+    if q <= 2.0:
+        t = 2.0 - q
+        return 0.25 * t * t * t * INV_PI / h3
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def kernel_self(h):
+    """Self value ``W(0, h_i) = 1/(pi h_i^3)`` (spcompl.F, sec. 2.6)."""
+    return INV_PI / (h * h * h)
+
+
+def w_numpy(r: np.ndarray, hij: np.ndarray | float) -> np.ndarray:
+    """Vectorised ``W(r, H)`` (reference implementation for tests and tools)."""
+    r = np.asarray(r, dtype=float)
+    q = r / hij
+    h3 = np.asarray(hij, dtype=float) ** 3
+    out = np.where(q <= 1.0, 1.0 - 1.5 * q**2 + 0.75 * q**3,
+                   np.where(q <= 2.0, 0.25 * np.clip(2.0 - q, 0.0, None) ** 3, 0.0))
+    return out / (math.pi * h3)
+
+
+def dw_over_r_numpy(r: np.ndarray, hij: np.ndarray | float) -> np.ndarray:
+    """Vectorised ``W'(r)/r`` (reference implementation for tests and tools)."""
+    r = np.asarray(r, dtype=float)
+    hij = np.asarray(hij, dtype=float)
+    q = r / hij
+    rs = np.where(r > 0, r, 1.0)
+    inner = (-3.0 + 2.25 * q) / (math.pi * hij**5)
+    outer = -0.75 * np.clip(2.0 - q, 0.0, None) ** 2 / (math.pi * hij**4 * rs)
+    return np.where(q <= 1.0, inner, np.where(q <= 2.0, outer, 0.0))

@@ -1,0 +1,321 @@
+"""Neighbour search (radioss_sph_inout.md 2.4; ghosts: radioss_walls_outputs.md 1.4).
+
+* Re-sort: active rows are permuted into cell order (cells of side
+  ``>= sqrt(1 + Alpha_sort) * 2 h_max``, lexicographic z, y, x), reserve rows after them.
+  Candidates of ``i``: active ``j != i`` with ``|x_i - x_j| <= sqrt(1 + Alpha_sort)(h_i + h_j)``,
+  found in the 27 surrounding cells, so that each list comes out ascending.  More than
+  ``Nneigh`` candidates: the ``Nneigh`` nearest by ``d^2/(h_i + h_j)^2`` are kept.
+  Ghost candidates (extended indices ``>= N``) follow the real ones: the own ghost and the
+  ghosts of the real candidates, kept if ``|x_i - x'_j|^2 <= (1 + alpha)(h_i + h_j)^2``.
+* Every cycle: true neighbours = candidates with an active (owner) row and
+  ``|x_i - x_j| < h_i + h_j``; a particle with more than ``Lneigh`` of them has its ``h``
+  reduced to ``h_i d_L/(h_i + h_L)`` (``L``: its ``Lneigh``-th nearest by that ratio).
+* Re-sort criterion: ``MAJORD = |max dx - min dx|/2`` over active rows,
+  ``dx = x - x_sort``; re-sort when ``sqrt(1 + alpha) h_sort - MAJORD <= h`` for a row, or
+  when a row is active that was not at the last sort.
+
+All lists are CSR, sorted ascending; all loops are gathers over ``i``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+MAX_CELLS_PER_PARTICLE = 4
+
+
+def cell_grid(x, h, active, alpha):
+    """Cell size, grid origin and dims for the active rows; keys (-1 for inactive rows)."""
+    act = active == 1
+    n_act = int(act.sum())
+    keys = np.full(x.shape[0], -1, np.int64)
+    if n_act == 0:
+        return 1.0, np.zeros(3), np.ones(3, np.int64), keys
+    xa = x[act]
+    lo = xa.min(axis=0)
+    hi = xa.max(axis=0)
+    size = float(np.sqrt(1.0 + alpha) * 2.0 * h[act].max()) * (1.0 + 1e-12)
+    ext = np.maximum(hi - lo, 0.0)
+    while True:   # coarsen until the grid is not much larger than the particle count
+        dims = np.floor(ext / size).astype(np.int64) + 1
+        if int(np.prod(dims)) <= max(MAX_CELLS_PER_PARTICLE * n_act, 64):
+            break
+        size *= 1.25
+    ijk = np.minimum(np.floor((xa - lo) / size).astype(np.int64), dims - 1)
+    keys[act] = (ijk[:, 2] * dims[1] + ijk[:, 1]) * dims[0] + ijk[:, 0]
+    return size, lo, dims, keys
+
+
+def cell_permutation(keys):
+    """Rows in cell order (active, stable by key), then the inactive rows in their order."""
+    act = np.flatnonzero(keys >= 0)
+    rest = np.flatnonzero(keys < 0)
+    order = act[np.argsort(keys[act], kind="stable")]
+    return np.concatenate([order, rest]).astype(np.int64)
+
+
+@njit(cache=True)
+def _cell_coords(key, dims):
+    ix = key % dims[0]
+    t = key // dims[0]
+    return ix, t % dims[1], t // dims[1]
+
+
+@njit(parallel=True, cache=True)
+def _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
+    for i in prange(n_act):
+        ix, iy, iz = _cell_coords(keys[i], dims)
+        c = 0
+        for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
+            for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
+                k0 = (cz * dims[1] + cy) * dims[0]
+                c0 = cell_start[k0 + max(ix - 1, 0)]
+                c1 = cell_start[k0 + min(ix + 1, dims[0] - 1) + 1]
+                for j in range(c0, c1):
+                    if j == i:
+                        continue
+                    d2 = ((x[i, 0] - x[j, 0]) ** 2 + (x[i, 1] - x[j, 1]) ** 2
+                          + (x[i, 2] - x[j, 2]) ** 2)
+                    s = h[i] + h[j]
+                    if d2 <= fac2 * s * s:
+                        c += 1
+        count[i] = c
+
+
+@njit(parallel=True, cache=True)
+def _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, out):
+    for i in prange(n_act):
+        ix, iy, iz = _cell_coords(keys[i], dims)
+        capped = full[i] > nneigh
+        m = full[i] if capped else 0
+        buf = np.empty(m, np.int64)
+        rat = np.empty(m)
+        p = start[i]
+        c = 0
+        for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
+            for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
+                k0 = (cz * dims[1] + cy) * dims[0]
+                c0 = cell_start[k0 + max(ix - 1, 0)]
+                c1 = cell_start[k0 + min(ix + 1, dims[0] - 1) + 1]
+                for j in range(c0, c1):
+                    if j == i:
+                        continue
+                    d2 = ((x[i, 0] - x[j, 0]) ** 2 + (x[i, 1] - x[j, 1]) ** 2
+                          + (x[i, 2] - x[j, 2]) ** 2)
+                    s = h[i] + h[j]
+                    if d2 <= fac2 * s * s:
+                        if capped:
+                            buf[c] = j
+                            rat[c] = d2 / (s * s)
+                        else:
+                            out[p + c] = j
+                        c += 1
+        if capped:
+            keep = np.sort(buf[np.argsort(rat, kind="mergesort")[:nneigh]])
+            for q in range(nneigh):
+                out[p + q] = keep[q]
+
+
+@njit(cache=True)
+def _prefix(count, start):
+    start[0] = 0
+    for i in range(count.shape[0]):
+        start[i + 1] = start[i] + count[i]
+
+
+@njit(parallel=True, cache=True)
+def _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, start, out, count,
+                fill):
+    """Count (fill=False) or store (fill=True) the ghost candidates of each active row."""
+    kp = ghost_of.shape[0]
+    for i in prange(n_act):
+        c = 0
+        p0 = rstart[i]
+        p1 = rstart[i + 1]
+        for k in range(kp):
+            own_done = False
+            q = p0
+            while q < p1 or not own_done:
+                if not own_done and (q >= p1 or rcand[q] > i):
+                    j = np.int64(i)
+                    own_done = True
+                else:
+                    j = np.int64(rcand[q])
+                    q += 1
+                g = ghost_of[k, j]
+                if g < 0:
+                    continue
+                o = gowner[g - n]
+                d2 = ((x[i, 0] - gx[g - n, 0]) ** 2 + (x[i, 1] - gx[g - n, 1]) ** 2
+                      + (x[i, 2] - gx[g - n, 2]) ** 2)
+                s = h[i] + h[o]
+                if d2 <= fac2 * s * s:
+                    if fill:
+                        out[start[i] + (rstart[i + 1] - rstart[i]) + c] = g
+                    c += 1
+        count[i] = c
+
+
+@njit(parallel=True, cache=True)
+def _copy_real(rstart, rcand, n_act, start, out):
+    for i in prange(n_act):
+        p = start[i]
+        for q in range(rstart[i], rstart[i + 1]):
+            out[p] = rcand[q]
+            p += 1
+
+
+def build_candidates(x, h, active, alpha, nneigh, ghost_of, gx, gowner, grid=None):
+    """Candidate CSR (``cand_start``, ``cand``) over extended indices.
+
+    Rows must already be in cell order with the active rows first (``cell_permutation``).
+    """
+    n = x.shape[0]
+    size, lo, dims, keys = grid if grid is not None else cell_grid(x, h, active, alpha)
+    n_act = int((keys >= 0).sum())
+    if n_act and not np.all(keys[:n_act] >= 0):
+        raise ValueError("build_candidates: active rows must come first (cell order)")
+    ncell = int(np.prod(dims))
+    cell_start = np.searchsorted(keys[:n_act], np.arange(ncell + 1)).astype(np.int64)
+    fac2 = 1.0 + alpha
+    full = np.zeros(n, np.int64)
+    _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full)
+    rcount = np.minimum(full, nneigh)
+    rstart = np.zeros(n + 1, np.int64)
+    _prefix(rcount, rstart)
+    rcand = np.zeros(int(rstart[-1]), np.int32)
+    _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, rstart, rcand)
+    if gowner.shape[0] == 0:
+        return rstart, rcand
+    gcount = np.zeros(n, np.int64)
+    _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, rstart, rcand,
+                gcount, False)
+    start = np.zeros(n + 1, np.int64)
+    _prefix(rcount + gcount, start)
+    cand = np.zeros(int(start[-1]), np.int32)
+    _copy_real(rstart, rcand, n_act, start, cand)
+    _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, start, cand,
+                gcount, True)
+    return start, cand
+
+
+# --------------------------------------------------------------------------- classification
+
+
+@njit(parallel=True, cache=True)
+def count_true(cand_start, cand, x, h, active, gx, gowner, lneigh, count, hred):
+    """True-neighbour count; ``hred[i]`` = h after the ``Lneigh`` reduction (or h)."""
+    n = x.shape[0]
+    for i in prange(n):
+        count[i] = 0
+        hred[i] = h[i]
+        if active[i] != 1:
+            continue
+        c = 0
+        for p in range(cand_start[i], cand_start[i + 1]):
+            j = cand[p]
+            if j < n:
+                o = j
+                dx0 = x[i, 0] - x[j, 0]
+                dx1 = x[i, 1] - x[j, 1]
+                dx2 = x[i, 2] - x[j, 2]
+            else:
+                o = gowner[j - n]
+                dx0 = x[i, 0] - gx[j - n, 0]
+                dx1 = x[i, 1] - gx[j - n, 1]
+                dx2 = x[i, 2] - gx[j - n, 2]
+            if active[o] != 1:
+                continue
+            s = h[i] + h[o]
+            if dx0 * dx0 + dx1 * dx1 + dx2 * dx2 < s * s:
+                c += 1
+        count[i] = c
+        if lneigh > 0 and c > lneigh:
+            rat = np.empty(c)
+            c = 0
+            for p in range(cand_start[i], cand_start[i + 1]):
+                j = cand[p]
+                if j < n:
+                    o = j
+                    dx0 = x[i, 0] - x[j, 0]
+                    dx1 = x[i, 1] - x[j, 1]
+                    dx2 = x[i, 2] - x[j, 2]
+                else:
+                    o = gowner[j - n]
+                    dx0 = x[i, 0] - gx[j - n, 0]
+                    dx1 = x[i, 1] - gx[j - n, 1]
+                    dx2 = x[i, 2] - gx[j - n, 2]
+                if active[o] != 1:
+                    continue
+                s = h[i] + h[o]
+                r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+                if r2 < s * s:
+                    rat[c] = np.sqrt(r2) / s
+                    c += 1
+            rat.sort()
+            hred[i] = h[i] * rat[lneigh - 1]
+
+
+@njit(parallel=True, cache=True)
+def fill_true(cand_start, cand, x, h, active, gx, gowner, nbr_start, nbr, dpnear):
+    """Store the true neighbours (ascending); ``dpnear[i] = min_j r/h_ij`` (0 if none)."""
+    n = x.shape[0]
+    for i in prange(n):
+        dpnear[i] = 0.0
+        if active[i] != 1:
+            continue
+        p_out = nbr_start[i]
+        best = 1e300
+        for p in range(cand_start[i], cand_start[i + 1]):
+            j = cand[p]
+            if j < n:
+                o = j
+                dx0 = x[i, 0] - x[j, 0]
+                dx1 = x[i, 1] - x[j, 1]
+                dx2 = x[i, 2] - x[j, 2]
+            else:
+                o = gowner[j - n]
+                dx0 = x[i, 0] - gx[j - n, 0]
+                dx1 = x[i, 1] - gx[j - n, 1]
+                dx2 = x[i, 2] - gx[j - n, 2]
+            if active[o] != 1:
+                continue
+            s = h[i] + h[o]
+            r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+            if r2 < s * s:
+                nbr[p_out] = j
+                p_out += 1
+                q = 2.0 * np.sqrt(r2) / s
+                if q < best:
+                    best = q
+        if p_out > nbr_start[i]:
+            dpnear[i] = best
+
+
+@njit(cache=True)
+def need_resort_kernel(x, x_sort, h, h_sort, active, sorted_flag, fac):
+    """Serial re-sort test (sec. 2.4); exact min/max, so thread-count independent."""
+    n = x.shape[0]
+    lo = np.full(3, 1e300)
+    hi = np.full(3, -1e300)
+    any_act = False
+    for i in range(n):
+        if active[i] != 1:
+            continue
+        if sorted_flag[i] != 1:
+            return True
+        any_act = True
+        for a in range(3):
+            d = x[i, a] - x_sort[i, a]
+            if d < lo[a]:
+                lo[a] = d
+            if d > hi[a]:
+                hi[a] = d
+    if not any_act:
+        return False
+    majord = 0.5 * np.sqrt((hi[0] - lo[0]) ** 2 + (hi[1] - lo[1]) ** 2 + (hi[2] - lo[2]) ** 2)
+    for i in range(n):
+        if active[i] == 1 and fac * h_sort[i] - majord <= h[i]:
+            return True
+    return False
