@@ -1,9 +1,247 @@
-"""Whole-model checks once every keyword is read (cross references, beyond-Radioss checks)."""
+"""Whole-model checks once every keyword is read.
+
+Radioss checks (SPH property and material of SPH parts, reserve), then checks beyond
+Radioss: overlapping inlet/outlet zones, ``Dist < 2h``, and surfaces whose normal points
+away from the fluid of their part.
+"""
 
 from __future__ import annotations
 
+import numpy as np
+
 from radsph.deck.builder import Builder
+from radsph.deck.derived import inout_polygons, particle_h, polygon_normal
+from radsph.deck.materials import SPH_LAWS
+from radsph.model import Model, SPHInOut
 
 
 def run_all(b: Builder) -> None:
-    pass
+    check_sph_parts(b)
+    check_inouts(b)
+    m = b.model
+    if m.sph is not None and len(m.sph.node):
+        h = particle_h(m)
+        check_dist(b, h)
+        check_overlap(b)
+        check_orientation(b)
+        check_rwall_reserve(b)
+
+
+def _inout_kw(io: SPHInOut) -> str:
+    return f"/SPH/INOUT/{io.inout_id}"
+
+
+def check_sph_parts(b: Builder) -> None:
+    """Parts with particles use a /PROP/TYPE34 and a material allowed with SPH."""
+    m = b.model
+    ctx = b.ctx
+    sph_parts = sorted(set(b.sph_part) - set(m.reserves))
+    for pid in sph_parts + sorted(m.reserves):
+        part = m.parts.get(pid)
+        if part is None:
+            continue  # unknown part: reported by the reference check
+        is_res = pid in m.reserves
+        where = m.reserves[pid].where if is_res else part.where
+        kw = f"/SPH/RESERVE/{pid}" if is_res else f"/PART/{pid}"
+        if part.prop_id not in m.props_sph and b.exists("property", part.prop_id):
+            ctx.error(where, kw, f"part {pid} has SPH particles but its property is not "
+                      "/PROP/TYPE34 (/PROP/SPH)", "prop_ID", str(part.prop_id),
+                      "the ID of a /PROP/TYPE34")
+        mat = m.materials.get(part.mat_id)
+        law = mat.law if mat is not None else None
+        other = b.other_materials.get(part.mat_id)
+        if (law is not None and law not in SPH_LAWS) or other is not None:
+            name = f"/MAT/{mat.keyword}" if mat is not None else f"/MAT/{other}"
+            ctx.error(part.where, f"/PART/{pid}", f"material {part.mat_id} ({name}) is not "
+                      "allowed with SPH particles", "mat_ID", str(part.mat_id),
+                      "/MAT/HYDRO, /MAT/HYD_VISC, /MAT/HYDPLA or /MAT/ELAST")
+        elif mat is not None and mat.law == 6 and mat.eos is None:
+            ctx.warn(part.where, f"/PART/{pid}", f"material {part.mat_id} has no "
+                     "/EOS/POLYNOMIAL: the fluid has no pressure", "mat_ID", str(part.mat_id))
+    if m.reserves and sum(r.Np for r in m.reserves.values()) == 0:
+        r = next(iter(m.reserves.values()))
+        ctx.error(r.where, f"/SPH/RESERVE/{r.part_id}", "reserves with no particle at all",
+                  "Np", "0", "Np > 0")
+
+
+def check_inouts(b: Builder) -> None:
+    """The part of each condition is an SPH part; inlets have a reserve."""
+    m = b.model
+    for io in m.inouts.values():
+        part = m.parts.get(io.part_id)
+        if part is None:
+            continue
+        c1 = b.inout_card1[io.inout_id]
+        if part.prop_id not in m.props_sph:
+            b.ctx.error(c1.where(11, 20), _inout_kw(io), "the part is not an SPH part",
+                        "part_ID", str(io.part_id), "a part with a /PROP/TYPE34 property")
+        if io.Ityp == 1 and io.part_id not in m.reserves:
+            b.ctx.warn(c1.where(11, 20), _inout_kw(io), "the inlet's part has no "
+                       "/SPH/RESERVE: injection will stop the run", "part_ID",
+                       str(io.part_id), f"/SPH/RESERVE/{io.part_id}")
+
+
+def _part_h(m: Model, h: np.ndarray, pid: int) -> float:
+    sel = m.sph.part_id == pid
+    vals = h[sel & ~m.sph.reserve]
+    if not len(vals):
+        vals = h[sel]
+    vals = vals[np.isfinite(vals)]
+    return float(vals.max()) if len(vals) else float("nan")
+
+
+def check_dist(b: Builder, h: np.ndarray) -> None:
+    """Warning when ``Dist < 2h``: the zone must hold at least two particle layers."""
+    m = b.model
+    for io in m.inouts.values():
+        if io.Ityp not in (1, 2, 3) or io.Dist <= 0:
+            continue
+        hp = _part_h(m, h, io.part_id)
+        if np.isfinite(hp) and io.Dist < 2.0 * hp:
+            c1 = b.inout_card1[io.inout_id]
+            b.ctx.warn(c1.where(31, 50), _inout_kw(io), "zone thinner than two smoothing "
+                       "lengths of its part", "Dist", f"{io.Dist:g}", f">= 2h = {2 * hp:g}")
+
+
+# ----------------------------------------------------------------- zones
+
+def _zone_range(io: SPHInOut) -> tuple[float, float]:
+    """Signed-distance interval of the zone (inlet on +n, outlet/frontier on -n)."""
+    return (0.0, io.Dist) if io.Ityp == 1 else (-io.Dist, 0.0)
+
+
+def _zone_samples(polys: list[np.ndarray], io: SPHInOut, n: int = 4) -> np.ndarray:
+    """Points strictly inside the zone of a condition (grid over segments x depths)."""
+    lo, hi = _zone_range(io)
+    t = (np.arange(n) + 0.5) / n
+    pts = []
+    for p in polys:
+        nrm = polygon_normal(p)
+        ln = np.linalg.norm(nrm)
+        if ln == 0:
+            continue
+        nrm = nrm / ln
+        for a in t:
+            for c in t:
+                base = ((1 - a) * (1 - c) * p[0] + a * (1 - c) * p[1] + a * c * p[2]
+                        + (1 - a) * c * p[3])
+                for s in t:
+                    pts.append(base + (lo + s * (hi - lo)) * nrm)
+    return np.array(pts).reshape(-1, 3)
+
+
+def _in_triangle(q: np.ndarray, a, b_, c) -> np.ndarray:
+    """Points q (k, 3), already in the triangle's plane, inside triangle abc (barycentric)."""
+    v0, v1, v2 = c - a, b_ - a, q - a
+    d00, d01, d11 = v0 @ v0, v0 @ v1, v1 @ v1
+    d02, d12 = v2 @ v0, v2 @ v1
+    den = d00 * d11 - d01 * d01
+    if den == 0:
+        return np.zeros(len(q), bool)
+    u = (d11 * d02 - d01 * d12) / den
+    v = (d00 * d12 - d01 * d02) / den
+    eps = 1e-9
+    return (u >= -eps) & (v >= -eps) & (u + v <= 1 + eps)
+
+
+def _in_zone(pts: np.ndarray, polys: list[np.ndarray], io: SPHInOut) -> np.ndarray:
+    lo, hi = _zone_range(io)
+    inside = np.zeros(len(pts), bool)
+    for p in polys:
+        nrm = polygon_normal(p)
+        ln = np.linalg.norm(nrm)
+        if ln == 0:
+            continue
+        nrm = nrm / ln
+        ctr = p.mean(axis=0)
+        d = (pts - ctr) @ nrm
+        tol = 1e-9 * max(io.Dist, 1e-30)
+        ok = (d > lo + tol) & (d < hi - tol)
+        proj = pts - np.outer(d, nrm)
+        ok &= _in_triangle(proj, p[0], p[1], p[2]) | _in_triangle(proj, p[0], p[2], p[3])
+        inside |= ok
+    return inside
+
+
+def check_overlap(b: Builder) -> None:
+    """Error for two zones (surface + Dist) of the same part that overlap."""
+    m = b.model
+    ios = [io for io in m.inouts.values() if io.Ityp in (1, 2, 3) and io.Dist > 0
+           and (io.surface_mode != 0 or len(io.segments))]
+    polys = {io.inout_id: inout_polygons(m, io) for io in ios}
+    for i, A in enumerate(ios):
+        for B in ios[i + 1:]:
+            if A.part_id != B.part_id:
+                continue
+            hit = _in_zone(_zone_samples(polys[A.inout_id], A), polys[B.inout_id], B).any()
+            hit = hit or _in_zone(_zone_samples(polys[B.inout_id], B), polys[A.inout_id],
+                                  A).any()
+            if hit:
+                b.ctx.error(B.where, _inout_kw(B), f"its zone overlaps the zone of "
+                            f"/SPH/INOUT/{A.inout_id} '{A.title}' (defined at {A.where})",
+                            "Dist", f"{B.Dist:g}", "zones (surface + Dist) that do not "
+                            "overlap: move a surface or reduce Dist")
+
+
+def check_orientation(b: Builder) -> None:
+    """Error when most particles of the part facing the surface lie behind its normal."""
+    m = b.model
+    sph = m.sph
+    for io in m.inouts.values():
+        if io.Ityp not in (1, 2, 3) or (io.surface_mode == 0 and not len(io.segments)):
+            continue
+        polys = inout_polygons(m, io)
+        normals = np.array([polygon_normal(p) for p in polys])
+        nsum = normals.sum(axis=0)
+        area = np.linalg.norm(nsum)
+        if area == 0:
+            continue
+        n = nsum / area
+        weights = np.linalg.norm(normals, axis=1)
+        ctr = (np.array([p.mean(axis=0) for p in polys]) * weights[:, None]).sum(0) \
+            / max(weights.sum(), 1e-300)
+        e1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        corners = np.concatenate(polys) - ctr
+        u, v = corners @ e1, corners @ e2
+        sel = (sph.part_id == io.part_id) & ~sph.reserve
+        x = m.node_xyz[sph.node[sel]] - ctr
+        if not len(x):
+            continue
+        pu, pv, d = x @ e1, x @ e2, x @ n
+        tol = 1e-9 * (np.ptp(u) + np.ptp(v) + 1e-300)
+        inside = ((pu >= u.min() - tol) & (pu <= u.max() + tol) & (pv >= v.min() - tol)
+                  & (pv <= v.max() + tol))
+        pos, neg = int((d[inside] > 0).sum()), int((d[inside] < 0).sum())
+        if neg > pos:
+            how = {0: f"reverse the node order of the segments of surface {io.surf_ID} "
+                      "(N1 N2 N3 N4 -> N1 N4 N3 N2, or a negative part ID in /SURF/PART)",
+                   1: "reverse the point order (swap M1 and M2)",
+                   2: "reverse the node order (swap node_ID2 and node_ID3)"}[io.surface_mode]
+            c1 = b.inout_card1[io.inout_id]
+            field = "surf_ID" if io.surface_mode == 0 else (
+                "XM1..ZM2" if io.surface_mode == 1 else "node_ID1..3")
+            cols = (21, 30) if io.surface_mode == 0 else (51, 80)
+            b.ctx.error(c1.where(*cols), _inout_kw(io), f"the surface normal points away from "
+                        f"the fluid of part {io.part_id} ({neg} of {pos + neg} particles facing "
+                        f"the surface are behind it): {how}", field, f"normal {np.round(n, 6)}",
+                        "a normal pointing into the fluid")
+
+
+def check_rwall_reserve(b: Builder) -> None:
+    """Warning: an inlet feeds a part whose reserve particles no /RWALL holds."""
+    m = b.model
+    if not m.rwalls:
+        return
+    held = set()
+    for w in m.rwalls:
+        held.update(int(i) for i in w.secondary_nodes)
+    for io in m.inouts.values():
+        if io.Ityp != 1:
+            continue
+        res = m.sph.node[(m.sph.part_id == io.part_id) & m.sph.reserve]
+        if len(res) and not any(int(r) in held for r in res):
+            b.ctx.warn(io.where, _inout_kw(io), f"no /RWALL holds the reserve particles of "
+                       f"part {io.part_id}: injected particles go through the walls", "",
+                       "", f"a /GRNOD/PART of part {io.part_id} in grnd_ID1 of each /RWALL")

@@ -98,7 +98,7 @@ def read_shell(block: Block, b: Builder) -> None:
             ph, th = c.real(61, 80, "PHI"), c.real(81, 100, "Thick", LENGTH)
         if min(nodes) < 0:
             continue
-        if not b.register("element", eid, c.where(1, 10), block.keyword, "elem_ID"):
+        if not b.register(f"{kind} element", eid, c.where(1, 10), block.keyword, "elem_ID"):
             continue
         ids.append(eid)
         conn.append(nodes)
