@@ -133,7 +133,7 @@ class InletCondition(Condition):
     def _empty_reserve(self, state, t, dt1, k, stock) -> SolverStop:
         rate = self.rate(t, dt1)
         remaining = max(self.tstop - t, 0.0)
-        needed = k + int(math.ceil(rate * remaining))
+        needed = k + int(math.ceil(rate * remaining * (1.0 - 1e-12)))
         return SolverStop(
             reason=(f"not enough reserve particles for /SPH/INOUT/{self.inout_id} "
                     f"'{self.title}' (inlet of part {self.part_id})"),
