@@ -6,6 +6,7 @@ import numba
 import numpy as np
 import pytest
 
+from radsph.boundaries.walls import contact7
 from radsph.boundaries.walls.contact7 import Contact7, segment_closest
 from radsph.model import (
     InterType7,
@@ -254,7 +255,7 @@ def test_search_matches_brute_force():
     assert 1 < c.n_builds <= 4
 
 
-def test_bit_identical_for_any_thread_count():
+def test_bit_identical_for_any_thread_count(monkeypatch):
     rng = np.random.default_rng(1)
     xyz, segs = floor_mesh(10, 10, 1.0, 1.0, rng=rng, dz=0.01)
     n = 4000
@@ -262,10 +263,12 @@ def test_bit_identical_for_any_thread_count():
     out = []
     nthreads = numba.get_num_threads()
     try:
-        for nt in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
+        for nt, serial in ((1, False), (min(2, numba.config.NUMBA_NUM_THREADS), False),
+                           (1, True)):
             numba.set_num_threads(nt)
+            monkeypatch.setattr(contact7, "PARALLEL_MIN", 10**9 if serial else 1)
             nodes, state, sec = make_nodes(xyz, pts)
-            state.mass[:] = rng.uniform(0.5, 1.5, n) * 0 + 1.0
+            state.mass[:] = 1.0 + 0.5 * np.cos(np.arange(n))
             state.v[:] = np.sin(np.arange(3 * n)).reshape(n, 3)
             nodes.v[:] = 0.01
             c = Contact7(1, sec, segs, np.full(len(segs), 0.03), np.full(len(segs), 100.0),
@@ -274,9 +277,10 @@ def test_bit_identical_for_any_thread_count():
             out.append((state.a.copy(), nodes.a.copy(), c.reaction.copy(), c.time_step()))
     finally:
         numba.set_num_threads(nthreads)
-    (a1, n1, r1, t1), (a2, n2, r2, t2) = out
-    assert np.array_equal(a1, a2) and np.array_equal(n1, n2)
-    assert np.array_equal(r1, r2) and t1 == t2
+    (a1, n1, r1, t1) = out[0]
+    for a2, n2, r2, t2 in out[1:]:  # 2 threads, then the serial twin of the kernel
+        assert np.array_equal(a1, a2) and np.array_equal(n1, n2)
+        assert np.array_equal(r1, r2) and t1 == t2
     assert np.count_nonzero(a1) > 100
 
 

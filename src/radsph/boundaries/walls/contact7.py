@@ -69,6 +69,7 @@ from radsph.model import InterType7, Model
 from radsph.state import NodeState, ParticleState
 
 REMOVE_RATIO = 1e-10  # (g - p)/g below which a node is removed from the interface
+PARALLEL_MIN = 512  # fewer secondaries: the serial twin of the force kernel (no thread start)
 
 
 # --------------------------------------------------------------------------- geometry
@@ -310,102 +311,118 @@ def pair_normal_force(p, g, K0, m_s, v_n):
     return K, K * p, vis2
 
 
-@njit(parallel=True, cache=True)
-def _contact_forces(xs, vs, ms, live, removed, cstart, cand, segs, xn, vn_nodes, gap, K0,
-                    vis_s, fric, vis_f, dt, Fsec, pF, pH, pE, pOn, dt_kin, dt_pen):
-    """Pair forces (prange over secondaries, one writer per secondary).
+@njit(cache=True)
+def _one_secondary(i, xs, vs, ms, live, removed, cstart, cand, segs, xn, vn_nodes, gap, K0,
+                   vis_s, fric, vis_f, dt, Fsec, pF, pH, pE, pOn, dt_kin, dt_pen):
+    """Pair forces of secondary ``i`` (it writes only its own rows and candidates).
 
     Outputs: Fsec (nsec, 3) total force on each particle; pF (ncand, 3) force of each pair
     on the particle (0 if not in contact); pH (ncand, 4) shape weights; pE (ncand,)
-    elastic energy; dt_kin, dt_pen (nsec,) the time-step bounds [T].
-    Returns nothing; ``removed[i]`` is set to 1 for a node that must leave the interface.
+    elastic energy; pOn (ncand,) 1 for a pair in contact; dt_kin, dt_pen (nsec,) the
+    time-step bounds [T]; ``removed[i]`` is set to 1 for a node that leaves the interface.
     """
-    nsec = xs.shape[0]
-    for i in prange(nsec):
+    Fsec[i, 0] = 0.0
+    Fsec[i, 1] = 0.0
+    Fsec[i, 2] = 0.0
+    dt_kin[i] = np.inf
+    dt_pen[i] = np.inf
+    for c in range(cstart[i], cstart[i + 1]):
+        pF[c, 0] = 0.0
+        pF[c, 1] = 0.0
+        pF[c, 2] = 0.0
+        pE[c] = 0.0
+        pOn[c] = 0
+    if live[i] == 0 or removed[i] != 0:
+        return
+    px, py, pz = xs[i, 0], xs[i, 1], xs[i, 2]
+    m_s = ms[i]
+    for c in range(cstart[i], cstart[i + 1]):
+        s = cand[c]
+        H = pH[c]
+        d2, qx, qy, qz = segment_closest(px, py, pz, segs[s], xn, H)
+        g = gap[s]
+        d = math.sqrt(d2)
+        if d <= REMOVE_RATIO * g:
+            removed[i] = 1
+            break
+        nx = (px - qx) / d
+        ny = (py - qy) / d
+        nz = (pz - qz) / d
+        # relative velocity against the segment (shape-weighted node velocities)
+        rvx = vs[i, 0]
+        rvy = vs[i, 1]
+        rvz = vs[i, 2]
+        for k in range(4):
+            if H[k] != 0.0:
+                nk = segs[s, k]
+                rvx -= H[k] * vn_nodes[nk, 0]
+                rvy -= H[k] * vn_nodes[nk, 1]
+                rvz -= H[k] * vn_nodes[nk, 2]
+        v_n = rvx * nx + rvy * ny + rvz * nz
+        if v_n < 0.0:
+            dt_kin[i] = min(dt_kin[i], 0.5 * d / max(1e-30, -v_n))
+        p = g - d
+        if p <= 0.0:
+            continue
+        K, Kp, vis2 = pair_normal_force(p, g, K0[s], m_s, v_n)
+        C = vis_s * math.sqrt(vis2) + 0.16 * 2.0 * m_s * max(0.0, -v_n) / (g - p)
+        fn = max(0.0, Kp - C * v_n)
+        fx = fn * nx
+        fy = fn * ny
+        fz = fn * nz
+        if fric > 0.0 and fn > 0.0:
+            tx = rvx - v_n * nx
+            ty = rvy - v_n * ny
+            tz = rvz - v_n * nz
+            vt = math.sqrt(tx * tx + ty * ty + tz * tz)
+            if vt > 0.0:
+                ft = fric * fn
+                if vis_f > 0.0:
+                    ft = min(ft, vis_f * math.sqrt(2.0 * K * m_s) * vt)
+                if dt > 0.0:
+                    ft = min(ft, m_s * vt / dt)
+                fx -= ft * tx / vt
+                fy -= ft * ty / vt
+                fz -= ft * tz / vt
+        pF[c, 0] = fx
+        pF[c, 1] = fy
+        pF[c, 2] = fz
+        pOn[c] = 1
+        u = (g - p) / g
+        pE[c] = K0[s] * g * g * (u - 1.0 - math.log(u))
+        Fsec[i, 0] += fx
+        Fsec[i, 1] += fy
+        Fsec[i, 2] += fz
+        if K > 0.0:
+            dt_pen[i] = min(dt_pen[i], math.sqrt(2.0 * m_s / K))
+    if removed[i] != 0:
         Fsec[i, 0] = 0.0
         Fsec[i, 1] = 0.0
         Fsec[i, 2] = 0.0
-        dt_kin[i] = np.inf
-        dt_pen[i] = np.inf
         for c in range(cstart[i], cstart[i + 1]):
             pF[c, 0] = 0.0
             pF[c, 1] = 0.0
             pF[c, 2] = 0.0
             pE[c] = 0.0
             pOn[c] = 0
-        if live[i] == 0 or removed[i] != 0:
-            continue
-        px, py, pz = xs[i, 0], xs[i, 1], xs[i, 2]
-        m_s = ms[i]
-        for c in range(cstart[i], cstart[i + 1]):
-            s = cand[c]
-            H = pH[c]
-            d2, qx, qy, qz = segment_closest(px, py, pz, segs[s], xn, H)
-            g = gap[s]
-            d = math.sqrt(d2)
-            if d <= REMOVE_RATIO * g:
-                removed[i] = 1
-                break
-            nx = (px - qx) / d
-            ny = (py - qy) / d
-            nz = (pz - qz) / d
-            # relative velocity against the segment (shape-weighted node velocities)
-            rvx = vs[i, 0]
-            rvy = vs[i, 1]
-            rvz = vs[i, 2]
-            for k in range(4):
-                if H[k] != 0.0:
-                    nk = segs[s, k]
-                    rvx -= H[k] * vn_nodes[nk, 0]
-                    rvy -= H[k] * vn_nodes[nk, 1]
-                    rvz -= H[k] * vn_nodes[nk, 2]
-            v_n = rvx * nx + rvy * ny + rvz * nz
-            if v_n < 0.0:
-                dt_kin[i] = min(dt_kin[i], 0.5 * d / max(1e-30, -v_n))
-            p = g - d
-            if p <= 0.0:
-                continue
-            K, Kp, vis2 = pair_normal_force(p, g, K0[s], m_s, v_n)
-            C = vis_s * math.sqrt(vis2) + 0.16 * 2.0 * m_s * max(0.0, -v_n) / (g - p)
-            fn = max(0.0, Kp - C * v_n)
-            fx = fn * nx
-            fy = fn * ny
-            fz = fn * nz
-            if fric > 0.0 and fn > 0.0:
-                tx = rvx - v_n * nx
-                ty = rvy - v_n * ny
-                tz = rvz - v_n * nz
-                vt = math.sqrt(tx * tx + ty * ty + tz * tz)
-                if vt > 0.0:
-                    ft = fric * fn
-                    if vis_f > 0.0:
-                        ft = min(ft, vis_f * math.sqrt(2.0 * K * m_s) * vt)
-                    if dt > 0.0:
-                        ft = min(ft, m_s * vt / dt)
-                    fx -= ft * tx / vt
-                    fy -= ft * ty / vt
-                    fz -= ft * tz / vt
-            pF[c, 0] = fx
-            pF[c, 1] = fy
-            pF[c, 2] = fz
-            pOn[c] = 1
-            u = (g - p) / g
-            pE[c] = K0[s] * g * g * (u - 1.0 - math.log(u))
-            Fsec[i, 0] += fx
-            Fsec[i, 1] += fy
-            Fsec[i, 2] += fz
-            if K > 0.0:
-                dt_pen[i] = min(dt_pen[i], math.sqrt(2.0 * m_s / K))
-        if removed[i] != 0:
-            Fsec[i, 0] = 0.0
-            Fsec[i, 1] = 0.0
-            Fsec[i, 2] = 0.0
-            for c in range(cstart[i], cstart[i + 1]):
-                pF[c, 0] = 0.0
-                pF[c, 1] = 0.0
-                pF[c, 2] = 0.0
-                pE[c] = 0.0
-                pOn[c] = 0
+
+
+@njit(parallel=True, cache=True)
+def _contact_forces_par(xs, vs, ms, live, removed, cstart, cand, segs, xn, vn_nodes, gap, K0,
+                        vis_s, fric, vis_f, dt, Fsec, pF, pH, pE, pOn, dt_kin, dt_pen):
+    """``_one_secondary`` for every secondary, in a prange (one writer per secondary)."""
+    for i in prange(xs.shape[0]):
+        _one_secondary(i, xs, vs, ms, live, removed, cstart, cand, segs, xn, vn_nodes, gap,
+                       K0, vis_s, fric, vis_f, dt, Fsec, pF, pH, pE, pOn, dt_kin, dt_pen)
+
+
+@njit(cache=True)
+def _contact_forces_ser(xs, vs, ms, live, removed, cstart, cand, segs, xn, vn_nodes, gap, K0,
+                        vis_s, fric, vis_f, dt, Fsec, pF, pH, pE, pOn, dt_kin, dt_pen):
+    """Serial twin of ``_contact_forces_par`` for small interfaces (same results)."""
+    for i in range(xs.shape[0]):
+        _one_secondary(i, xs, vs, ms, live, removed, cstart, cand, segs, xn, vn_nodes, gap,
+                       K0, vis_s, fric, vis_f, dt, Fsec, pF, pH, pE, pOn, dt_kin, dt_pen)
 
 
 @njit(cache=True)
@@ -662,7 +679,8 @@ class Contact7:
         vs = np.ascontiguousarray(state.v[safe])
         ms = np.ascontiguousarray(state.mass[safe])
         before = int(self.removed.sum())
-        _contact_forces(xs, vs, ms, live, self.removed, self.cand_start, self.cand,
+        kernel = _contact_forces_par if xs.shape[0] >= PARALLEL_MIN else _contact_forces_ser
+        kernel(xs, vs, ms, live, self.removed, self.cand_start, self.cand,
                         self.segments, xn, np.ascontiguousarray(nodes.v), self.gap, self.K0,
                         self.VIS_S, self.Fric, self.VIS_F, float(dt or 0.0), self._Fsec,
                         self._pF, self._pH, self._pE, self._pOn, self._dt_kin, self._dt_pen)
