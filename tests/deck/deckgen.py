@@ -30,7 +30,7 @@ def node_lines(nodes) -> list[str]:
 
 
 def channel(length_scale: float = 1.0, time_scale: float = 1.0, units=("kg", "m", "s"),
-            with_extras: bool = False) -> str:
+            work=None) -> str:
     """The channel starter deck: water box 6x4x4 (spacing 0.01 m), inlet, outlet, section.
 
     ``length_scale``/``time_scale``: value of 1 m and 1 s in the deck's input units.
@@ -39,7 +39,7 @@ def channel(length_scale: float = 1.0, time_scale: float = 1.0, units=("kg", "m"
     rho = 1000.0 / L**3
     c = 20.0 * L / T
     out = ["#RADIOSS STARTER", "/BEGIN", "channel", i10(2026),
-           card(*(f"{u:>20}" for u in units)), card(*(f"{u:>20}" for u in units)),
+           card(*(f"{u:>20}" for u in units)), card(*(f"{u:>20}" for u in work or units)),
            "/TITLE", "Small water channel with inlet, outlet and control section"]
     nodes = []
     nid = 1

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import os
 
-from deckgen import card, i10, r20, s10
+try:
+    from .deckgen import card, i10, r20, s10
+except ImportError:  # run as a script
+    from deckgen import card, i10, r20, s10
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
