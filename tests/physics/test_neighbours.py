@@ -1,0 +1,106 @@
+"""Neighbour search against brute force (sec. 2.4)."""
+
+import numpy as np
+from util import make_state
+
+from radsph.physics.backend import CpuBackend
+
+
+def _random_state(n=600, n_reserve=20, seed=7):
+    rng = np.random.default_rng(seed)
+    x = rng.uniform(0, 1, (n, 3))
+    h = rng.uniform(0.04, 0.12, n)
+    st = make_state(x, np.r_[h, np.full(n_reserve, 0.08)], n_reserve=n_reserve)
+    # a few inactive rows in the middle of the cloud: never neighbours
+    st.active[rng.choice(n, 15, replace=False)] = 0
+    return st
+
+
+def _brute(st, alpha):
+    act = np.flatnonzero(st.active == 1)
+    d = np.linalg.norm(st.x[:, None, :] - st.x[None, :, :], axis=2)
+    s = st.h[:, None] + st.h[None, :]
+    cand, true = {}, {}
+    for i in act:
+        ok = (st.active == 1) & (np.arange(st.n) != i)
+        cand[i] = np.flatnonzero(ok & (d[i] ** 2 <= (1 + alpha) * s[i] ** 2))
+        true[i] = np.flatnonzero(ok & (d[i] < s[i]))
+    return cand, true
+
+
+def test_candidates_and_true_neighbours_equal_brute_force():
+    st = _random_state()
+    be = CpuBackend(st, {"Alpha_sort": 0.25, "Lneigh": 10_000, "Nneigh": 10_000}, None)
+    assert be.need_resort(st)
+    perm = be.resort(st)
+    assert sorted(perm.tolist()) == list(range(st.n))
+    # active rows come first, in cell order
+    n_act = int(st.active.sum())
+    assert np.all(st.active[:n_act] == 1) and np.all(st.active[n_act:] == 0)
+    be.classify(st)
+    cand, true = _brute(st, 0.25)
+    nb = st.neighbours
+    for i in range(st.n):
+        c = nb.cand[nb.cand_start[i]:nb.cand_start[i + 1]]
+        t = nb.nbr[nb.nbr_start[i]:nb.nbr_start[i + 1]]
+        if st.active[i] != 1:
+            assert t.size == 0
+            continue
+        assert np.array_equal(c, cand[i])
+        assert np.array_equal(t, true[i])
+    assert not be.need_resort(st)
+
+
+def test_reserve_permutation_and_stack_remap():
+    from radsph.state import Reserve
+    st = _random_state(n=200, n_reserve=5)
+    st.reserve = Reserve(stack=np.array([[200, 201, 202, 203, 204]]), count=np.array([5]))
+    ids = st.node_id[200:205].copy()
+    be = CpuBackend(st, None, None)
+    be.resort(st)
+    assert np.array_equal(st.node_id[st.reserve.stack[0]], ids)
+
+
+def test_nneigh_keeps_the_nearest_and_lneigh_reduces_h():
+    st = _random_state(n=400, n_reserve=0, seed=2)
+    st.active[:] = 1
+    st.h[:] = 0.15
+    be = CpuBackend(st, {"Alpha_sort": 0.25, "Lneigh": 10_000, "Nneigh": 30}, None)
+    be.resort(st)
+    nb = st.neighbours
+    d = np.linalg.norm(st.x[:, None] - st.x[None], axis=2)
+    for i in range(0, st.n, 7):
+        c = nb.cand[nb.cand_start[i]:nb.cand_start[i + 1]]
+        assert c.size <= 30 and np.all(np.diff(c) > 0)
+        others = np.delete(np.arange(st.n), i)
+        ratio = d[i, others] / (st.h[i] + st.h[others])
+        ok = ratio <= np.sqrt(1.25)
+        if ok.sum() > 30:
+            kth = np.sort(ratio[ok])[29]
+            assert np.all(d[i, c] / (st.h[i] + st.h[c]) <= kth + 1e-15)
+    st2 = _random_state(n=400, n_reserve=0, seed=2)
+    st2.active[:] = 1
+    st2.h[:] = 0.15
+    be2 = CpuBackend(st2, {"Alpha_sort": 0.25, "Lneigh": 25, "Nneigh": 1000}, None)
+    be2.resort(st2)
+    h_before = st2.h.copy()
+    be2.classify(st2)
+    assert np.all(st2.h <= h_before) and np.any(st2.h < h_before)
+    counts = np.diff(st2.neighbours.nbr_start)
+    assert counts.max() < 60
+
+
+def test_resort_criterion_triggers_on_displacement():
+    st = _random_state(n=300, n_reserve=0)
+    be = CpuBackend(st, None, None)
+    be.resort(st)
+    be.classify(st)
+    assert not be.need_resort(st)
+    act = st.active == 1
+    st.x[act] += 1e-4           # uniform translation: no relative motion
+    assert not be.need_resort(st)
+    st.x[np.flatnonzero(act)[0]] += 0.05   # one particle moves much
+    assert be.need_resort(st)
+    be.resort(st)
+    st.active[np.flatnonzero(st.active == 0)[0]] = 1   # a particle becomes active
+    assert be.need_resort(st)
