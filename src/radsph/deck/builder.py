@@ -37,6 +37,7 @@ class Builder:
     inout_card1: dict[int, object] = field(default_factory=dict)
     rwall_cards: dict[int, tuple] = field(default_factory=dict)
     th_refs: list[tuple] = field(default_factory=list)  # (THGroup, object ID, where)
+    part_cards: dict[int, object] = field(default_factory=dict)  # part ID -> its data card
 
     # ------------------------------------------------------------------ IDs
 

@@ -41,7 +41,7 @@ def check_sph_parts(b: Builder) -> None:
         if part is None:
             continue  # unknown part: reported by the reference check
         is_res = pid in m.reserves
-        where = m.reserves[pid].where if is_res else part.where
+        where = m.reserves[pid].where if is_res else b.part_cards[pid].where(1, 10)
         kw = f"/SPH/RESERVE/{pid}" if is_res else f"/PART/{pid}"
         if part.prop_id not in m.props_sph and b.exists("property", part.prop_id):
             ctx.error(where, kw, f"part {pid} has SPH particles but its property is not "
@@ -52,11 +52,13 @@ def check_sph_parts(b: Builder) -> None:
         other = b.other_materials.get(part.mat_id)
         if (law is not None and law not in SPH_LAWS) or other is not None:
             name = f"/MAT/{mat.keyword}" if mat is not None else f"/MAT/{other}"
-            ctx.error(part.where, f"/PART/{pid}", f"material {part.mat_id} ({name}) is not "
+            ctx.error(b.part_cards[pid].where(11, 20), f"/PART/{pid}",
+                      f"material {part.mat_id} ({name}) is not "
                       "allowed with SPH particles", "mat_ID", str(part.mat_id),
                       "/MAT/HYDRO, /MAT/HYD_VISC, /MAT/HYDPLA or /MAT/ELAST")
         elif mat is not None and mat.law == 6 and mat.eos is None:
-            ctx.warn(part.where, f"/PART/{pid}", f"material {part.mat_id} has no "
+            ctx.warn(b.part_cards[pid].where(11, 20), f"/PART/{pid}",
+                     f"material {part.mat_id} has no "
                      "/EOS/POLYNOMIAL: the fluid has no pressure", "mat_ID", str(part.mat_id))
     if m.reserves and sum(r.Np for r in m.reserves.values()) == 0:
         r = next(iter(m.reserves.values()))
@@ -110,57 +112,43 @@ def _zone_range(io: SPHInOut) -> tuple[float, float]:
     return (0.0, io.Dist) if io.Ityp == 1 else (-io.Dist, 0.0)
 
 
-def _zone_samples(polys: list[np.ndarray], io: SPHInOut, n: int = 4) -> np.ndarray:
-    """Points strictly inside the zone of a condition (grid over segments x depths)."""
+def _prisms(polys: list[np.ndarray], io: SPHInOut) -> list[np.ndarray]:
+    """Each segment extruded over the zone depth: (8, 3) corners of a convex prism."""
     lo, hi = _zone_range(io)
-    t = (np.arange(n) + 0.5) / n
-    pts = []
+    out = []
     for p in polys:
         nrm = polygon_normal(p)
         ln = np.linalg.norm(nrm)
-        if ln == 0:
+        if ln > 0:
+            nrm = nrm / ln
+            out.append(np.concatenate([p + lo * nrm, p + hi * nrm]))
+    return out
+
+
+def _prism_axes(q: np.ndarray) -> list[np.ndarray]:
+    """Edge directions of a prism: its 4 base edges and the extrusion direction."""
+    base = q[:4]
+    edges = [base[(k + 1) % 4] - base[k] for k in range(4)]
+    edges.append(q[4] - q[0])
+    return [e for e in edges if np.linalg.norm(e) > 0]
+
+
+def _prisms_overlap(a: np.ndarray, b: np.ndarray) -> bool:
+    """Separating-axis test of two convex prisms; touching faces do not overlap."""
+    ea, eb = _prism_axes(a), _prism_axes(b)
+    axes = [np.cross(ea[0], ea[1]), np.cross(eb[0], eb[1])]
+    axes += [np.cross(e, ea[-1]) for e in ea[:-1]] + [np.cross(e, eb[-1]) for e in eb[:-1]]
+    axes += [np.cross(x, y) for x in ea for y in eb]
+    scale = max(np.ptp(a, axis=0).max(), np.ptp(b, axis=0).max(), 1e-300)
+    for ax in axes:
+        n = np.linalg.norm(ax)
+        if n <= 1e-12 * scale * scale:
             continue
-        nrm = nrm / ln
-        for a in t:
-            for c in t:
-                base = ((1 - a) * (1 - c) * p[0] + a * (1 - c) * p[1] + a * c * p[2]
-                        + (1 - a) * c * p[3])
-                for s in t:
-                    pts.append(base + (lo + s * (hi - lo)) * nrm)
-    return np.array(pts).reshape(-1, 3)
-
-
-def _in_triangle(q: np.ndarray, a, b_, c) -> np.ndarray:
-    """Points q (k, 3), already in the triangle's plane, inside triangle abc (barycentric)."""
-    v0, v1, v2 = c - a, b_ - a, q - a
-    d00, d01, d11 = v0 @ v0, v0 @ v1, v1 @ v1
-    d02, d12 = v2 @ v0, v2 @ v1
-    den = d00 * d11 - d01 * d01
-    if den == 0:
-        return np.zeros(len(q), bool)
-    u = (d11 * d02 - d01 * d12) / den
-    v = (d00 * d12 - d01 * d02) / den
-    eps = 1e-9
-    return (u >= -eps) & (v >= -eps) & (u + v <= 1 + eps)
-
-
-def _in_zone(pts: np.ndarray, polys: list[np.ndarray], io: SPHInOut) -> np.ndarray:
-    lo, hi = _zone_range(io)
-    inside = np.zeros(len(pts), bool)
-    for p in polys:
-        nrm = polygon_normal(p)
-        ln = np.linalg.norm(nrm)
-        if ln == 0:
-            continue
-        nrm = nrm / ln
-        ctr = p.mean(axis=0)
-        d = (pts - ctr) @ nrm
-        tol = 1e-9 * max(io.Dist, 1e-30)
-        ok = (d > lo + tol) & (d < hi - tol)
-        proj = pts - np.outer(d, nrm)
-        ok &= _in_triangle(proj, p[0], p[1], p[2]) | _in_triangle(proj, p[0], p[2], p[3])
-        inside |= ok
-    return inside
+        ax = ax / n
+        pa, pb = a @ ax, b @ ax
+        if min(pa.max(), pb.max()) - max(pa.min(), pb.min()) <= 1e-9 * scale:
+            return False
+    return True
 
 
 def check_overlap(b: Builder) -> None:
@@ -173,11 +161,11 @@ def check_overlap(b: Builder) -> None:
         for B in ios[i + 1:]:
             if A.part_id != B.part_id:
                 continue
-            hit = _in_zone(_zone_samples(polys[A.inout_id], A), polys[B.inout_id], B).any()
-            hit = hit or _in_zone(_zone_samples(polys[B.inout_id], B), polys[A.inout_id],
-                                  A).any()
+            hit = any(_prisms_overlap(pa, pb) for pa in _prisms(polys[A.inout_id], A)
+                      for pb in _prisms(polys[B.inout_id], B))
             if hit:
-                b.ctx.error(B.where, _inout_kw(B), f"its zone overlaps the zone of "
+                b.ctx.error(b.inout_card1[B.inout_id].where(31, 50), _inout_kw(B),
+                            f"its zone overlaps the zone of "
                             f"/SPH/INOUT/{A.inout_id} '{A.title}' (defined at {A.where})",
                             "Dist", f"{B.Dist:g}", "zones (surface + Dist) that do not "
                             "overlap: move a surface or reduce Dist")

@@ -16,6 +16,7 @@ def read_part(block: Block, b: Builder) -> None:
                 c.int(21, 30, "subset_ID"), c.real(31, 50, "Thick", LENGTH), block.where())
     if b.register("part", uid, block.where(), block.keyword, "part_ID"):
         b.model.parts[uid] = part
+        b.part_cards[uid] = c
     b.later("property", part.prop_id, c.where(1, 10), block.keyword, "prop_ID", False)
     b.later("material", part.mat_id, c.where(11, 20), block.keyword, "mat_ID", False)
 
