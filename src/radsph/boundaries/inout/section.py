@@ -9,6 +9,11 @@ first cycle, so nothing is counted then).  A particle crossed when ``d_old d_new
 * Ityp 4: ``+m`` when it crosses along ``+n`` (``d_old < 0 < d_new``), ``-m`` back;
 * Ityp 2 and 3: ``+m`` from ``d > 0`` to ``d < 0`` (outflow along ``-n``), ``-m`` back.
 
+A sign change is a crossing only when the path can have gone through the surface:
+``|d_old| + |d_new| <= DT_old (|v - w| + s)`` with ``w`` the mean velocity of the surface
+nodes and ``s`` their largest deviation from it (the signed distance changes at most that
+fast).  So a particle passing beside the edge of a finite section is not counted, and a
+rigidly moving surface counts exactly what a fixed one counts in its frame.
 ``m`` is the mass of the crossing particle itself.  The running sum is ``flow_raw``; the
 filtered value ``flow`` (``/TH/SPH_FLOW`` FLOW) comes from ``flow_filter``.  For Ityp 4 the
 search margin is ``(v_max + v_nodes) DT_old`` (Radioss recomputes its ``Dist`` from the
@@ -50,7 +55,9 @@ class CrossingCounter:
         _, d_new, _ = cond.distances(state, verts_new, margin, rows=rows)
         x_old = state.x[rows] - dt_old * state.v[rows]
         _, d_old, _ = cond.distances(state, verts_old, margin, x=x_old, rows=rows)
-        crossed = d_old * d_new < 0.0
+        w, spread = surf.node_motion(state, nodes)
+        reach = dt_old * (np.sqrt(np.sum((state.v[rows] - w) ** 2, axis=1)) + spread)
+        crossed = (d_old * d_new < 0.0) & (np.abs(d_old) + np.abs(d_new) <= reach * (1 + 1e-9))
         plus = crossed & (d_old < 0.0)     # moved along +n
         minus = crossed & (d_old > 0.0)    # moved along -n
         m = state.mass[rows]

@@ -112,6 +112,17 @@ class SurfaceGeometry:
         return float(np.sqrt(np.max(np.sum(v * v, axis=1)))) if len(v) else 0.0
 
 
+    def node_motion(self, state, nodes) -> tuple[np.ndarray, float]:
+        """Mean velocity of the surface nodes and the largest deviation from it
+        (zero and 0 for fixed points): the surface moves at most ``|w - mean| <= spread``."""
+        if self.mode == MODE_POINTS:
+            return np.zeros(3), 0.0
+        idx = self.segments.reshape(-1) if self.mode == MODE_SEGMENTS else self.nodes3
+        v = node_velocities(state, nodes, idx)
+        mean = v.mean(axis=0)
+        return mean, float(np.sqrt(np.max(np.sum((v - mean) ** 2, axis=1))))
+
+
 def node_positions(state, nodes, idx: np.ndarray, dt_back: float = 0.0) -> np.ndarray:
     """Positions of model nodes ``idx``: the particle's for SPH nodes, else ``nodes.x``."""
     x = np.array(nodes.x[idx], dtype=np.float64)

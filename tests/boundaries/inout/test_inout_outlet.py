@@ -1,0 +1,152 @@
+"""Outlet (Ityp 2): zones, switch-off and LIFO reuse, accounting, pressure, density,
+velocity extrapolation."""
+
+import numpy as np
+import pytest
+from inout_builders import (
+    brute_neighbours,
+    function,
+    grid_surface,
+    inlet_spec,
+    make_model,
+    make_nodes,
+    make_state,
+    points_spec,
+)
+
+from radsph.boundaries.inout import InOutSet
+
+DX = 0.1
+
+
+def _lattice(nz, z0=0.05):
+    """3 x 3 x nz lattice above z = z0 - DX (spacing DX)."""
+    g = np.arange(3) * DX
+    return np.array([[x, y, z0 + k * DX] for k in range(nz) for x in g for y in g])
+
+
+def _outlet(Dist=0.15, fct_IDP=0, FscaleP=0.0, Ityp=2, lc=0.0):
+    # plane z = 0.3, normal -z (pointing into the fluid, which lies below): zone 0.3 < z < 0.45
+    return points_spec(2, Ityp, [-1, -1, 0.3], [-1, 2, 0.3], [2, -1, 0.3], Dist=Dist,
+                       fct_IDP=fct_IDP, FscaleP=FscaleP, lc=lc)
+
+
+def _inlet_model(extra, n_reserve, x):
+    xyz, segs = grid_surface(1, 1, DX, z=-0.2)
+    specs = [inlet_spec(1, segs, Dist=0.05, rho=1000.0, vn_fct=1)] + extra
+    model = make_model(specs, xyz, [function(1, [0.0, 1.0], [1.0, 1.0])], tstop=1.0)
+    state = make_state(x, n_reserve, mp=1.0, rho_ref=1000.0, h=0.06)
+    nodes = make_nodes(xyz)
+    return model, state, nodes
+
+
+def test_outlet_zone_and_switch_off_then_lifo_reuse_by_the_inlet():
+    x = _lattice(4)     # z = 0.05, 0.15, 0.25, 0.35: the top layer is in the outlet zone
+    x = np.vstack([x, [[0.1, 0.1, 0.44]]])   # an isolated zone particle (row 36)
+    model, state, nodes = _inlet_model([_outlet()], n_reserve=3, x=x)
+    inout = InOutSet(model, state, nodes)
+    brute_neighbours(state)
+    state.v[36] = [0, 0, 1.0]
+    state.eint[36] = 5.0
+    inout.begin_cycle(state, nodes, 0.0, 0.0)
+    inout.after_neighbours(state, nodes, 0.1, 0.0)
+    zone = np.flatnonzero(state.zone == 2)
+    assert set(zone.tolist()) == set(range(27, 36))   # top layer, still connected
+    assert state.active[36] == 0
+    assert np.allclose(state.x[36], state.reserve_point)
+    assert state.reserve.stack[0, state.reserve.count[0] - 1] == 36
+    assert inout.external_work == pytest.approx(-(0.5 * 1.0 + 5.0 * 1e-3))
+    assert inout.n_exited == 1 and inout.conditions[1].n_out == 1
+    # the neighbour lists no longer hold row 36
+    assert 36 not in state.neighbours.nbr.tolist()
+    # the next particle the inlet injects is row 36
+    inout.begin_cycle(state, nodes, 1.0, 1.0)   # 1000 * 0.01 * 1 * 1 = 10 mp: one due
+    assert state.active[36] == 1
+    assert np.allclose(state.x[36], [0.05, 0.05, -0.2])
+    acc = inout.accounting(state)
+    assert (acc.n_active, acc.n_reserve, acc.n_total) == (37, 3, 40)
+
+
+def test_accounting_identity_through_injections_and_switch_offs():
+    x = _lattice(3)
+    model, state, nodes = _inlet_model([_outlet()], n_reserve=20, x=x)
+    state.mass[:27] = np.linspace(1.0, 2.0, 27)   # the identity holds for any masses
+    inout = InOutSet(model, state, nodes)
+    for k in range(1, 9):
+        inout.begin_cycle(state, nodes, k * 0.1, 0.1)
+        # push two active particles into the outlet zone, isolated from the rest
+        act = np.flatnonzero((state.active == 1) & (state.x[:, 2] < 0.3))
+        state.x[act[-2:]] = [[1.5, 1.5, 0.31], [-0.5, -0.5, 0.31]]
+        brute_neighbours(state)
+        inout.after_neighbours(state, nodes, k * 0.1, 0.1)
+        acc = inout.accounting(state)
+        assert acc.n_active + acc.n_reserve == acc.n_total
+        assert acc.m_active == pytest.approx(acc.m_initial + acc.m_injected - acc.m_exited,
+                                             rel=1e-12)
+    assert acc.n_injected == 8 and acc.n_exited > 8
+    assert acc.m_exited > 8.0
+
+
+def test_outlet_pressure_from_function_and_from_the_nearest_interior_particle():
+    x = _lattice(4)
+    for fct, expect in ((3, 2.0e4), (0, None)):
+        model, state, nodes = _inlet_model([_outlet(fct_IDP=fct, FscaleP=2.0)], 0, x)
+        model.functions[3] = function(3, [0.0, 1.0], [1.0e4, 1.0e4])
+        inout = InOutSet(model, state, nodes)
+        brute_neighbours(state)
+        state.sig[:, :3] = -np.linspace(1e3, 2e3, 36)[:, None]    # p = 1e3 .. 2e3
+        state.sig[:, 3] = 7.0
+        state.rho[:] = 1001.0
+        inout.begin_cycle(state, nodes, 0.0, 0.0)
+        inout.after_neighbours(state, nodes, 0.1, 0.0)
+        inout.after_material(state, 0.5, 1e-4)
+        zone = np.flatnonzero(state.zone == 2)
+        p = -state.sig[zone, :3].mean(axis=1)
+        if expect is not None:
+            assert np.allclose(p, expect)
+        else:
+            near = inout.nearest[zone]
+            assert np.all(near >= 0) and np.all(state.zone[near] == 0)
+            assert np.allclose(p, np.linspace(1e3, 2e3, 36)[near])
+            assert np.all(state.x[near, 2] == pytest.approx(0.25))
+        assert np.all(state.sig[zone, 3] == 7.0)           # deviatoric part untouched
+        assert np.allclose(state.sig[zone, 0], state.sig[zone, 1])
+
+
+def test_outlet_density_and_strain_rate_copied_from_the_nearest_interior_particle():
+    x = _lattice(4)
+    model, state, nodes = _inlet_model([_outlet()], 0, x)
+    inout = InOutSet(model, state, nodes)
+    brute_neighbours(state)
+    state.divv[:] = np.arange(36) * 0.1
+    state.grad_v[:] = np.arange(36)[:, None] * np.ones(9)
+    inout.begin_cycle(state, nodes, 0.0, 0.0)
+    inout.after_neighbours(state, nodes, 0.1, 0.0)
+    inout.after_density(state, 1e-3)
+    zone = np.flatnonzero(state.zone == 2)
+    near = inout.nearest[zone]
+    assert np.allclose(state.divv[zone], 0.1 * near)
+    assert np.allclose(state.grad_v[zone, 4], near)
+    assert np.allclose(state.rho[zone], 1000.0 * (1.0 - 0.1 * near * 1e-3))
+
+
+def test_outlet_velocity_extrapolation_keeps_uniform_flow_and_blocks_inflow():
+    x = _lattice(4)
+    model, state, nodes = _inlet_model([_outlet()], 0, x)
+    inout = InOutSet(model, state, nodes)
+    brute_neighbours(state)
+    state.v[:] = [0.3, -0.2, 1.0]
+    state.a[:] = [0.0, 0.0, 10.0]
+    inout.begin_cycle(state, nodes, 0.0, 0.0)
+    inout.after_neighbours(state, nodes, 0.1, 0.0)
+    zone = np.flatnonzero(state.zone == 2)
+    state.a[zone] = [5.0, 5.0, -300.0]            # what the forces would give near the edge
+    inout.impose_velocity(state, 0.1, 1e-3, 1e-3)
+    u = state.v[zone] + state.a[zone] * 1e-3
+    assert np.allclose(u, [0.3, -0.2, 1.01])
+    # an interior flow going back into the domain: only the tangential part is kept
+    state.v[:] = [0.3, -0.2, -1.0]
+    state.a[:] = 0.0
+    inout.impose_velocity(state, 0.1, 1e-3, 1e-3)
+    u = state.v[zone] + state.a[zone] * 1e-3
+    assert np.allclose(u, [0.3, -0.2, 0.0])
