@@ -1,0 +1,148 @@
+"""C-3: Sod shock tube (ideal gas, energy equation), exact Riemann reference at t = 0.2.
+
+Set-up: x in [0, 1], diaphragm at 0.5, left (1, 0, 1), right (0.125, 0, 0.1), gamma = 1.4,
+quasi-1-D column between four ``/SPHBCS/SLIDE`` planes, end planes at x = 0 and 1 (no wave
+reaches them by t = 0.2).  Equal-mass particles as in the PySPH layout: the left gas is a
+cubic lattice of spacing dx (4 x 4 in the section of width W = 4 dx), the right gas a
+lattice of spacing 2 dx (2 x 2), so the volume per particle is 8 times larger at 1/8 of the
+density.  Two parts (one material each, rho_ref = 1 and 0.125), so that both start at their
+own density with h from their own mass (1.12 dx and 2.24 dx).
+
+Ideal gas as ``/EOS/POLYNOMIAL``: P = (C4 + C5 mu) E with C4 = C5 = gamma - 1 and E the energy
+per unit initial volume gives P = (gamma - 1) rho e exactly; E0 = p / (gamma - 1) in each
+material.  Artificial viscosity qa = 2, qb = 1 (the starter defaults).
+
+Resolution = number of left rows N_L = 0.5 / dx (the README's "400 left particles" is
+N_L = 400).  Reference: ``data/analytic/sod_exact_t0.2.csv``; star state p* = 0.30313,
+u* = 0.92745, rho*L = 0.42632, rho*R = 0.26557 (Toro Table 4.3), recomputed by
+``references.riemann_star`` and compared with the file.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from radsph.validation import metrics as mt
+from radsph.validation.cases._channel import column_walls
+from radsph.validation.cases._common import AV_SHOCK, CaseBuilder, centres, estimate_dt, grid
+from radsph.validation.references import ideal_gas_eos, riemann_profile, riemann_star
+
+NAME = "C-3"
+TITLE = "Sod shock tube"
+RESOLUTIONS = {"default": (200,), "long": (200, 400, 800)}  # left rows N_L
+VARIANTS = {"default": (None,), "long": (None,)}
+EXACT = True
+CONVERGENCE = "L1(rho)"
+GAMMA = 1.4
+LEFT, RIGHT = (1.0, 0.0, 1.0), (0.125, 0.0, 0.1)
+X0, TEND = 0.5, 0.2
+WAVES = dict(head=0.2634, tail=0.4860, contact=0.6855, shock=0.8504)
+TOLERANCE = {"plateau": 0.02, "shock_h": 2.0, "L1(rho)": 1e-2}
+
+
+def gas_column(b: CaseBuilder, dx: float, x_left: tuple[float, float],
+               x_right: tuple[float, float], left, right) -> None:
+    """Left part 1 on the dx lattice (4 x 4), right part 2 on the 2 dx lattice (2 x 2)."""
+    W = 4 * dx
+    eL = ideal_gas_eos(left[0], GAMMA, left[2] / (GAMMA - 1))
+    eR = ideal_gas_eos(right[0], GAMMA, right[2] / (GAMMA - 1))
+    mp = left[0] * dx**3
+    b.add_part(1, "left gas", mp, eL, 0.0, AV_SHOCK)
+    b.add_part(2, "right gas", right[0] * (2 * dx) ** 3, eR, 0.0, AV_SHOCK)
+    if x_left[1] > x_left[0]:
+        nL = int(round((x_left[1] - x_left[0]) / dx))
+        b.add_particles(1, grid(centres(x_left[0], nL, dx), centres(0, 4, dx), centres(0, 4, dx)))
+    nR = int(round((x_right[1] - x_right[0]) / (2 * dx)))
+    b.add_particles(2, grid(centres(x_right[0], nR, 2 * dx), centres(0, 2, 2 * dx),
+                            centres(0, 2, 2 * dx)))
+    column_walls(b, W)
+
+
+def build(resolution: int, variant=None) -> CaseBuilder:
+    dx = X0 / resolution
+    b = CaseBuilder(NAME, f"{TITLE}, N_L = {resolution}", resolution, variant)
+    gas_column(b, dx, (0.0, X0), (X0, 1.0), LEFT, RIGHT)
+    b.add_plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), "SLIDE", "end x=0")
+    b.add_plane((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), "SLIDE", "end x=1")
+    h = 2 ** (1 / 6) * dx
+    dt = estimate_dt(h, 1.4, AV_SHOCK)
+    b.finish(TEND, dt_th=TEND / 200, dt_est=dt, dx=dx, h=h, c0=float(np.sqrt(GAMMA)),
+             x0=X0, t=TEND)
+    return b
+
+
+def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant=None):
+    return build(resolution, variant).write(folder)
+
+
+def reference(setup: dict | None = None) -> dict:
+    prof = riemann_profile("analytic/sod_exact_t0.2.csv")
+    ps, us, rl, rr = riemann_star(LEFT, RIGHT, GAMMA)
+    return dict(profile=prof, shift=0.0, star=dict(p=ps, u=us, rhoL=rl, rhoR=rr),
+                waves=dict(WAVES), right=RIGHT, x_max=1.0,
+                curves={k: dict(x=prof["x"], y=prof[k]) for k in ("rho", "u", "p", "e")})
+
+
+def riemann_measure(result, shift: float, x_max: float, dx: float) -> dict:
+    """Profiles of the active particles along x (shifted by ``shift``), for compare_riemann."""
+    f = mt.active_fields(result.state)
+    x = f["x"][:, 0] - shift
+    order = np.argsort(x)
+    prof = dict(x=x[order], rho=f["rho"][order], u=f["v"][order, 0], p=f["p"][order],
+                e=f["e"][order], h=f["h"][order])
+    keep = (prof["x"] >= 0) & (prof["x"] <= x_max - shift)
+    prof = {k: v[keep] for k, v in prof.items()}
+    return dict(profile=prof, dx=dx,
+                curves={k: dict(x=prof["x"], y=prof[k], xlabel="x", ylabel=k)
+                        for k in ("rho", "u", "p", "e")})
+
+
+def measure(result, setup: dict) -> dict:
+    return riemann_measure(result, 0.0, 1.0, setup["dx"])
+
+
+def compare_riemann(measured: dict, ref: dict, l1_tol: float | None, label: str = "") -> list:
+    """Plateaus, shock position and L1 norms of a measured Riemann profile."""
+    m, r, w, s = measured["profile"], ref["profile"], ref["waves"], ref["star"]
+    x = m["x"]
+    margin = 4.0 * float(np.median(m["h"])) if x.size else 0.0
+    rows = []
+
+    def window_mean(key, lo, hi):
+        keep = (x > lo + margin) & (x < hi - margin)
+        return float(np.mean(m[key][keep])) if keep.any() else np.nan
+
+    tol = TOLERANCE["plateau"]
+    rows.append(mt.rel_row("p* plateau", s["p"], window_mean("p", w["tail"], w["shock"]), tol))
+    rows.append(mt.rel_row("u* plateau", s["u"], window_mean("u", w["tail"], w["shock"]), tol))
+    rows.append(mt.rel_row("rho*L plateau", s["rhoL"],
+                           window_mean("rho", w["tail"], w["contact"]), tol))
+    rows.append(mt.rel_row("rho*R plateau", s["rhoR"],
+                           window_mean("rho", w["contact"], w["shock"]), tol))
+    level = 0.5 * (s["rhoR"] + ref["right"][0])
+    x_shock = mt.crossing(x, m["rho"], level, last=True)
+    near = np.abs(x - w["shock"]) < 0.05
+    h_shock = float(np.median(m["h"][near])) if near.any() else float(np.median(m["h"]))
+    rows.append(mt.abs_row("shock position", w["shock"], x_shock, TOLERANCE["shock_h"] * h_shock,
+                           "tolerance 2 h"))
+    x_contact = mt.crossing(x, m["rho"], 0.5 * (s["rhoL"] + s["rhoR"]), last=True)
+    rows.append(mt.Row("contact position", w["contact"], x_contact,
+                       abs(x_contact - w["contact"]), np.nan, True, "abs", "reported only"))
+    lo, hi = 0.0, float(r["x"][-1])
+    for key in ("rho", "u", "p", "e"):
+        err = mt.l1_error(x, m[key], r["x"], r[key], lo, hi)
+        if key == "rho" and l1_tol is not None:
+            rows.append(mt.norm_row("L1(rho)", err, l1_tol, label))
+        else:
+            rows.append(mt.Row(f"L1({key})", 0.0, err, err, np.nan, True, "norm",
+                               "reported only"))
+    return rows
+
+
+def compare(measured: dict, ref: dict) -> list[mt.Row]:
+    # the README bound L1(rho) <= 1e-2 is stated at N_L = 400; it is applied at every
+    # resolution >= 400, and at coarser ones scaled linearly (first order) in dx
+    n = round(0.5 / measured["dx"])
+    tol = TOLERANCE["L1(rho)"] * max(1.0, 400.0 / n)
+    return compare_riemann(measured, ref, tol, f"bound 1e-2 at N_L = 400, x{400 / n:g} here"
+                           if n < 400 else "")

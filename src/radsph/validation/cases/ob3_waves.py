@@ -1,0 +1,234 @@
+"""OB-3: one-dimensional waves through the inlet and the outlet (exact references).
+
+Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
+``/SPHBCS/SLIDE`` planes; resolution N = L / dx (200 by default, 200/400/800 for --long).
+
+* **3a** impulsive inlet, variant A: water at rest (rho0 = 1000, c0 = 10), IN at x = 0 with
+  Vn = V = 1 m/s and rho_in = rho1 of the compressed state, far end a plane at x = L.  The
+  exact solution is one shock of speed s with (rho1, V, p1) behind it.  The deck EOS is the
+  truncated Tait polynomial (C1, C2, C3; radsph.validation.references), so rho1, p1, s are
+  recomputed for it by Rankine-Hugoniot: at V = 1 they are 1091.10, 11977 Pa and 11.977 m/s
+  against 1090.97, 11992 Pa, 11.992 m/s with Tait (0.12 % in p1, well inside the 2 %
+  tolerance, and 0.012 % in rho1 against a 0.2 % tolerance; a test checks that the same
+  solver gives the Tait table with the Tait EOS).
+  The inlet zone initially holds particles at rho0 moving at V (the starter cannot give them
+  rho1), a slug of (Dist rho1/rho0 - Dist) missing mass whose disturbance stays at the front.
+  The shock starts at the zone edge x0 = Dist.
+* **3b** outlet pressure release: water at rest, OUT-p at x = L with p_out = -0.01 rho0 c0^2,
+  end plane at x = 0.  The exit velocity for the deck EOS is the Riemann invariant
+  u = int c/rho d rho = 0.10048 m/s (Tait: 0.10208, linear acoustics 0.1): with Tait the
+  reference would move by 1.6 %, most of the 2 % tolerance, which is why the reference is
+  recomputed for the polynomial.
+* **3c** supersonic inflow of an ideal gas (gamma 1.4): IN injects rho = 1, Vn = 2,
+  E = 2.5 into gas at (0.125, 0, 0.1).  Built like C-3 (equal-mass lattices dx and 2 dx, two
+  parts): the inlet feeds part 1 (rho_ref = 1, mp = dx^3, so the injected spacing is dx); the
+  inlet zone [0, Dist) starts filled with part-1 particles at the inlet state (velocity 2 by
+  ``/INIVEL``), the gas of part 2 starts at x0 = Dist, so the Riemann fan is centred at x0.
+  Reference ``data/analytic/inlet_supersonic_riemann_t0.2.csv`` shifted by x0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from radsph.validation import metrics as mt
+from radsph.validation.cases import c3_sod
+from radsph.validation.cases._channel import column_section, column_walls, fluid_block
+from radsph.validation.cases._common import (
+    AV_SHOCK,
+    AV_WATER,
+    DIST_FACTOR,
+    RESERVE_MARGIN,
+    CaseBuilder,
+    estimate_dt,
+    h_of,
+)
+from radsph.validation.references import (
+    piston_shock,
+    release_velocity,
+    riemann_profile,
+    riemann_star,
+    water_eos,
+)
+
+NAME = "OB-3"
+TITLE = "One-dimensional waves through inlet and outlet"
+RESOLUTIONS = {"default": (200,), "long": (200, 400, 800)}  # L / dx
+VARIANTS = {"default": ("3a", "3b", "3c"), "long": ("3a", "3b", "3c")}
+EXACT = True
+CONVERGENCE = {"3a": "p1 plateau", "3b": "exit velocity", "3c": "L1(rho)"}
+RHO0, C0, L = 1000.0, 10.0, 1.0
+V_IN = 1.0
+P_OUT = -0.01 * RHO0 * C0**2
+NC = 2  # particles across the column
+TOLERANCE = {"p1 plateau": 0.02, "rho1 plateau": 0.002, "arrival_h": 2.0,
+             "exit velocity": 0.02}
+PROBES = (0.25, 0.5, 0.75)
+SUPERSONIC = dict(left=(1.0, 2.0, 1.0), right=(0.125, 0.0, 0.1), t=0.2)
+
+
+def eos():
+    return water_eos(RHO0, C0)
+
+
+def _probe_cells(b: CaseBuilder, ids: np.ndarray, xyz: np.ndarray, dx: float) -> dict:
+    probes = {}
+    for f in PROBES:
+        row = np.abs(xyz[:, 0] - f * L) < 0.5 * dx + 1e-12
+        probes[f"{f:g}L"] = [int(i) for i in ids[row]]
+    b.add_th_sphcel([c for cells in probes.values() for c in cells])
+    return probes
+
+
+def build(resolution: int, variant: str = "3a") -> CaseBuilder:
+    dx = L / resolution
+    h = h_of(dx)
+    dist = DIST_FACTOR * h
+    b = CaseBuilder(NAME, f"{TITLE}, {variant}, L/dx = {resolution}", resolution, variant)
+    if variant == "3a":
+        rho1, p1, s = piston_shock(V_IN, eos())
+        b.add_part(1, "water", RHO0 * dx**3, eos(), 0.0, AV_SHOCK)
+        xyz = fluid_block(0.0, L, NC, dx, ny=NC)
+        ids = b.add_particles(1, xyz)
+        column_walls(b, NC * dx)
+        b.add_plane((L, 0.0, 0.0), (-1.0, 0.0, 0.0), "SLIDE", "end x=L")
+        tstop = 0.8 * L / s
+        fct = b.constant_function(V_IN, tstop, "inlet velocity")
+        b.add_inlet(1, column_section(0.0, NC, dx), (1.0, 0.0, 0.0), dx, dist, fct, rho1)
+        b.add_reserve(1, RESERVE_MARGIN * NC * NC * rho1 / RHO0 * V_IN * tstop / dx + NC * NC)
+        probes = _probe_cells(b, ids, xyz, dx)
+        dt = estimate_dt(h, float(eos().sound_speed(rho1)), AV_SHOCK)
+        b.finish(tstop, dt_th=max(dt, tstop / 1000), dt_est=dt, dx=dx, h=h, c0=C0, L=L,
+                 x0=dist, probes=probes, V=V_IN, rho1=rho1, p1=p1, s=s)
+    elif variant == "3b":
+        b.add_part(1, "water", RHO0 * dx**3, eos(), 0.0, AV_WATER)
+        xyz = fluid_block(0.0, L + 2 * h, NC, dx, ny=NC, first_at_lo=False)
+        ids = b.add_particles(1, xyz)
+        column_walls(b, NC * dx)
+        b.add_plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), "SLIDE", "end x=0")
+        tstop = 0.5 * L / C0
+        fct = b.constant_function(P_OUT, tstop, "outlet pressure")
+        out = b.add_outlet(1, column_section(L, NC, dx), (-1.0, 0.0, 0.0), dx, dist, fct_p=fct,
+                           scale_p=1.0, title="outlet OUT-p")
+        b.add_th_flow([out])
+        rho_out, u = release_velocity(P_OUT, eos())
+        b.add_reserve(1, NC * NC)
+        probes = _probe_cells(b, ids, xyz, dx)
+        dt = estimate_dt(h, C0, AV_WATER)
+        b.finish(tstop, dt_th=max(dt, tstop / 1000), dt_est=dt, dx=dx, h=h, c0=C0, L=L,
+                 probes=probes, p_out=P_OUT, rho_out=rho_out, u_exit=u)
+    elif variant == "3c":
+        left, right, T = SUPERSONIC["left"], SUPERSONIC["right"], SUPERSONIC["t"]
+        x0 = DIST_FACTOR * h
+        c3_sod.gas_column(b, dx, (0.0, 0.0), (x0, L), left, right)
+        # part 1 = inlet gas at the left state: fill the inlet zone [0, x0)
+        n0 = int(np.ceil(x0 / dx))
+        zone = fluid_block(0.0, n0 * dx, 4, dx, ny=4, first_at_lo=False)
+        zone_ids = b.add_particles(1, zone)
+        b.add_inivel((left[1], 0.0, 0.0), b.add_gene_group(zone_ids, "inlet zone gas"))
+        b.add_plane((L, 0.0, 0.0), (-1.0, 0.0, 0.0), "SLIDE", "end x=L")
+        fct = b.constant_function(left[1], T, "inlet velocity")
+        energy = left[2] / (1.4 - 1.0)  # energy per unit volume rho e = p / (gamma - 1)
+        b.add_inlet(1, column_section(0.0, 4, dx), (1.0, 0.0, 0.0), dx, DIST_FACTOR * h, fct,
+                    left[0], energy=energy)
+        b.add_reserve(1, RESERVE_MARGIN * 16 * left[1] * T / dx + 16)
+        dt = estimate_dt(h, 1.6, AV_SHOCK)
+        n_now = sum(len(v) for v in b.particles.values())
+        b.finish(T, dt_th=T / 200, dt_est=dt, n_max=n_now + int(16 * left[1] * T / dx),
+                 dx=dx, h=h, c0=float(np.sqrt(1.4)), L=L, x0=n0 * dx)
+    else:
+        raise ValueError(f"OB-3 variant is 3a, 3b or 3c, not {variant!r}")
+    return b
+
+
+def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant: str = "3a"):
+    return build(resolution, variant).write(folder)
+
+
+def reference(setup: dict | None = None) -> dict:
+    s = setup or build(RESOLUTIONS["default"][0]).meta
+    v = s["variant"]
+    if v == "3a":
+        t = s["tstop"]
+        x_shock = s["x0"] + s["s"] * t
+        arrivals = {k: (f * L - s["x0"]) / s["s"]
+                    for k, f in zip(s["probes"], PROBES, strict=False)}
+        return dict(variant=v, rho1=s["rho1"], p1=s["p1"], s=s["s"], x_shock=x_shock,
+                    arrivals=arrivals, c0=C0,
+                    curves={"p(x)": dict(x=[0, x_shock, x_shock, L], y=[s["p1"], s["p1"], 0, 0])})
+    if v == "3b":
+        t = s["tstop"]
+        head = L - C0 * t
+        return dict(variant=v, u=s["u_exit"], head=head,
+                    curves={"u(x)": dict(x=[0, head, head, L], y=[0, 0, s["u_exit"],
+                                                                   s["u_exit"]])})
+    prof = riemann_profile("analytic/inlet_supersonic_riemann_t0.2.csv")
+    ps, us, rl, rr = riemann_star(SUPERSONIC["left"], SUPERSONIC["right"], 1.4)
+    # wave positions at t = 0.2 from the fan: tail of the rarefaction, contact, shock
+    left, right = SUPERSONIC["left"], SUPERSONIC["right"]
+    cs_l = np.sqrt(1.4 * ps / rl)
+    s_shock = rr * us / (rr - right[0])  # mass balance across the right shock
+    t = SUPERSONIC["t"]
+    waves = dict(head=(left[1] - np.sqrt(1.4 * left[2] / left[0])) * t,
+                 tail=(us - cs_l) * t, contact=us * t, shock=s_shock * t)
+    return dict(variant=v, profile=prof, star=dict(p=ps, u=us, rhoL=rl, rhoR=rr),
+                waves=waves, right=right, shift=s["x0"],
+                curves={k: dict(x=prof["x"], y=prof[k]) for k in ("rho", "u", "p", "e")})
+
+
+def measure(result, setup: dict) -> dict:
+    v = setup["variant"]
+    if v == "3c":
+        out = c3_sod.riemann_measure(result, setup["x0"], L, setup["dx"])
+        out["variant"] = v
+        return out
+    f = mt.active_fields(result.state)
+    x = f["x"][:, 0]
+    h = setup["h"]
+    out: dict = dict(variant=v, curves={})
+    order = np.argsort(x)
+    if v == "3a":
+        ref = reference(setup)
+        lo, hi = setup["x0"] + 4 * h, ref["x_shock"] - 6 * h
+        keep = (x > lo) & (x < hi) & (f["zone"] == 0)
+        out["p1"] = float(np.mean(f["p"][keep])) if keep.any() else np.nan
+        out["rho1"] = float(np.mean(f["rho"][keep])) if keep.any() else np.nan
+        out["x_shock"] = mt.crossing(x, f["p"], 0.5 * setup["p1"], last=True)
+        out["curves"]["p(x)"] = dict(x=x[order], y=f["p"][order], xlabel="x [m]",
+                                     ylabel="p [Pa]")
+        out["arrivals"] = {}
+        th = getattr(result, "th", None) or {}
+        if "SPHCEL" in setup["th"] and th:
+            t = mt.th_time(th)
+            for k, cells in setup["probes"].items():
+                p = mt.sphcel_pressure(th, setup["th"]["SPHCEL"], cells)
+                if p is not None:
+                    out["arrivals"][k] = mt.arrival_time(t, p, 0.5 * setup["p1"])
+    else:
+        head = L - C0 * setup["tstop"]
+        lo = head + 0.3 * (L - head)
+        keep = (x > lo) & (x < L - 3 * h) & (f["zone"] == 0)
+        out["u"] = float(np.mean(f["v"][keep, 0])) if keep.any() else np.nan
+        out["curves"]["u(x)"] = dict(x=x[order], y=f["v"][order, 0], xlabel="x [m]",
+                                     ylabel="u [m/s]")
+    out["h"] = h
+    return out
+
+
+def compare(measured: dict, ref: dict) -> list[mt.Row]:
+    v = ref["variant"]
+    if v == "3c":
+        return c3_sod.compare_riemann(measured, ref, None)
+    if v == "3b":
+        return [mt.rel_row("exit velocity", ref["u"], measured["u"], TOLERANCE["exit velocity"])]
+    h = measured["h"]
+    rows = [mt.rel_row("p1 plateau", ref["p1"], measured["p1"], TOLERANCE["p1 plateau"]),
+            mt.rel_row("rho1 plateau", ref["rho1"], measured["rho1"], TOLERANCE["rho1 plateau"]),
+            mt.abs_row("shock position [m]", ref["x_shock"], measured["x_shock"],
+                       TOLERANCE["arrival_h"] * h * ref["s"] / ref["c0"],
+                       "tolerance 2 h s / c0")]
+    for k, t_ref in ref["arrivals"].items():
+        if k in measured.get("arrivals", {}):
+            rows.append(mt.abs_row(f"arrival at {k} [s]", t_ref, measured["arrivals"][k],
+                                   TOLERANCE["arrival_h"] * h / ref["c0"], "tolerance 2 h / c0"))
+    return rows

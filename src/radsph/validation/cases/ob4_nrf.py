@@ -1,0 +1,130 @@
+"""OB-4a: a Gaussian pressure pulse leaving through the non-reflecting frontier (NRF).
+
+Reference (exact, shared/cases/README.md OB-4): for the frontier law
+dP/dt = rho c dVn/dt + c (P_inf - P) / (2 lc) the reflected peak of a Gaussian pulse of
+spatial standard deviation sigma is max|p_r| / A = 0.938, 0.399, 0.0585, 0.0062 at
+lc/sigma = 0.1, 1, 10, 100 (``data/analytic/nrbc_reflection_gaussian.csv``).
+
+Set-up: water (rho0 = 1000, c0 = 10, truncated-Tait polynomial; A / (rho0 c0^2) = 1e-3 keeps
+the nonlinear steepening length near 250 sigma, far beyond the 20 sigma column), quasi-1-D
+column of length L = 20 sigma, sigma = 0.05 m, 2 x 2 section between four SLIDE planes.
+The README starts the pulse in the middle of the column with p', u', rho' given; the starter
+cannot give each particle its own initial density, so the pulse is made by the inlet instead:
+IN at x = 0 with Vn(t) = (A / (rho0 c0)) exp(-(t - t0)^2 / (2 tau^2)), tau = sigma / c0,
+t0 = 4 tau, and rho_in(t) = rho0 (1 + Vn / c0), which is the exact right-going simple wave
+(p' = rho0 c0 Vn).  The pulse moves the inlet fluid by 0.025 dx only, so nothing is injected.
+NRF at x = L with P_inf = 0.  Probes (``/TH/SPHCEL`` on the section's particles) at L - 10 sigma
+and L - 5 sigma; the ratio is corrected for the pulse's own decay along the column, measured
+between the two probes (``R = |p_r| / (P_i f^2)``, f = decay over 5 sigma).
+
+Resolution = sigma / dx (10 by default; 10, 20, 40 for --long).  Artificial viscosity nearly
+off (qa = 0.01, qb = 0.02).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from radsph.validation import metrics as mt
+from radsph.validation.cases._channel import column_section, column_walls, fluid_block
+from radsph.validation.cases._common import AV_ACOUSTIC, DIST_FACTOR, CaseBuilder, estimate_dt, h_of
+from radsph.validation.references import nrf_gaussian_table, water_eos
+
+NAME = "OB-4"
+TITLE = "Non-reflecting frontier: Gaussian pulse"
+RESOLUTIONS = {"default": (10,), "long": (10, 20, 40)}  # sigma / dx
+VARIANTS = {"default": ("lc1", "lc10"), "long": ("lc0.1", "lc1", "lc10", "lc100")}
+EXACT = True
+CONVERGENCE = "reflection ratio"
+RHO0, C0, SIGMA = 1000.0, 10.0, 0.05
+L = 20 * SIGMA
+AMPLITUDE = 1e-3 * RHO0 * C0**2
+NC = 2
+TOLERANCE = {"reflection ratio": 0.02}
+
+
+def lc_over_sigma(variant: str) -> float:
+    return float(variant.removeprefix("lc"))
+
+
+def build(resolution: int, variant: str = "lc1") -> CaseBuilder:
+    dx = SIGMA / resolution
+    h = h_of(dx)
+    dist = DIST_FACTOR * h
+    eos = water_eos(RHO0, C0)
+    b = CaseBuilder(NAME, f"{TITLE}, {variant}, sigma/dx = {resolution}", resolution, variant)
+    b.add_part(1, "water", RHO0 * dx**3, eos, 0.0, AV_ACOUSTIC)
+    xyz = fluid_block(0.0, L + 2 * h, NC, dx, ny=NC)
+    ids = b.add_particles(1, xyz)
+    column_walls(b, NC * dx)
+    tau = SIGMA / C0
+    t0 = 4 * tau
+    t_split = t0 + (L - dist) / C0
+    tstop = t_split + 5 * SIGMA / C0 + 4 * tau
+    t = np.linspace(0.0, 2 * t0, 161)
+    u_a = AMPLITUDE / (RHO0 * C0)
+    vn = u_a * np.exp(-((t - t0) ** 2) / (2 * tau**2))
+    t = np.append(t, 10 * tstop)
+    vn = np.append(vn, 0.0)
+    fct_v = b.add_function(t, vn, "pulse velocity")
+    fct_r = b.add_function(t, RHO0 * (1 + vn / C0), "pulse density")
+    b.add_inlet(1, column_section(0.0, NC, dx), (1.0, 0.0, 0.0), dx, dist, fct_v, 1.0,
+                fct_rho=fct_r)
+    lc = lc_over_sigma(variant) * SIGMA
+    b.add_nrf(1, column_section(L, NC, dx), (-1.0, 0.0, 0.0), dx, dist, lc, 0.0)
+    b.add_reserve(1, 2 * NC * NC)
+    probes = {}
+    for name, xp in (("L-10sigma", L - 10 * SIGMA), ("L-5sigma", L - 5 * SIGMA)):
+        row = np.abs(xyz[:, 0] - xp) < 0.5 * dx + 1e-12
+        probes[name] = [int(i) for i in ids[row]]
+    b.add_th_sphcel([c for cells in probes.values() for c in cells])
+    dt = estimate_dt(h, C0, AV_ACOUSTIC)
+    b.finish(tstop, dt_th=min(tau / 20, max(dt, tstop / 4000)), dt_est=dt, dx=dx, h=h, c0=C0,
+             L=L, sigma=SIGMA, lc=lc, lc_over_sigma=lc_over_sigma(variant), probes=probes,
+             t_split=t_split, amplitude=AMPLITUDE, x_inlet=dist)
+    return b
+
+
+def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant: str = "lc1"):
+    return build(resolution, variant).write(folder)
+
+
+def reference(setup: dict | None = None) -> dict:
+    s = setup or build(RESOLUTIONS["default"][0]).meta
+    tab = nrf_gaussian_table()
+    r = float(np.interp(np.log(s["lc_over_sigma"]), np.log(tab["lc_over_sigma"]), tab["ratio"]))
+    return dict(ratio=r, lc_over_sigma=s["lc_over_sigma"],
+                curves={"reflection": dict(x=tab["lc_over_sigma"], y=tab["ratio"])})
+
+
+def measure(result, setup: dict) -> dict:
+    th = result.th
+    t = mt.th_time(th)
+    group = setup["th"]["SPHCEL"]
+    p1 = mt.sphcel_pressure(th, group, setup["probes"]["L-10sigma"])
+    p2 = mt.sphcel_pressure(th, group, setup["probes"]["L-5sigma"])
+    out: dict = dict(lc_over_sigma=setup["lc_over_sigma"], curves={})
+    if p1 is None or p2 is None:
+        out["ratio"] = np.nan
+        return out
+    split = setup["t_split"]
+    inc1 = float(np.max(p1[t < split - 5 * setup["sigma"] / C0]))
+    inc2 = float(np.max(p2[t < split]))
+    refl = float(-np.min(p2[t > split]))
+    f = inc2 / inc1 if inc1 > 0 else 1.0
+    out.update(incident=inc2, reflected=refl, decay_per_5sigma=f,
+               ratio_raw=refl / inc2, ratio=refl / (inc2 * f * f))
+    out["curves"]["p(t) at L-5sigma"] = dict(x=t, y=p2 / setup["amplitude"], xlabel="t [s]",
+                                             ylabel="p / A")
+    out["curves"]["reflection"] = dict(x=[setup["lc_over_sigma"]], y=[out["ratio"]],
+                                       xlabel="lc / sigma", ylabel="max|p_r| / A", xlog=True)
+    return out
+
+
+def compare(measured: dict, ref: dict) -> list[mt.Row]:
+    note = ""
+    if "decay_per_5sigma" in measured:
+        note = (f"raw {measured['ratio_raw']:.4f}, decay {measured['decay_per_5sigma']:.4f} "
+                "per 5 sigma")
+    return [mt.abs_row(f"reflection ratio lc/sigma={ref['lc_over_sigma']:g}", ref["ratio"],
+                       measured["ratio"], TOLERANCE["reflection ratio"], note)]

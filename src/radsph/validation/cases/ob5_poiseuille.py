@@ -1,0 +1,133 @@
+"""OB-5a: Poiseuille flow between no-slip walls, uniform velocity inlet, pressure outlet.
+
+Set-up (shared/cases/README.md OB-5a): H = 0.1 m, rho0 = 1000, mean velocity U = 1 m/s,
+c0 = 10 u_max = 15 m/s, ``/SPHBCS/TIED`` walls at z = 0 and z = H, IN at x = 0 (uniform Vn = U,
+rho0), OUT-p with p = 0 at x = L, fluid initially at U everywhere.  Re = U H / nu = 50
+(nu = 2e-3; the README allows 50 to 100): the Durst et al. entrance length is then
+L_e = H (0.631 / (1 + 0.044 Re) + 0.0442 Re) = 2.41 H, so the developed window
+[1.2 L_e + 0.5 H, L - 1.5 H] fits a channel of L = 6 H (default, H/dx = 10) and 8 H (--long,
+H/dx = 10, 20, 40).  Run for two (default) or three (--long) flow-through times.
+
+Reference (exact, developed flow): u(z) = 6 U (z/H)(1 - z/H), dp/dx = -12 mu U / H^2
+(-2400 Pa/m here), mass rate rho0 U A at every section.  The measured profile is the
+cross-section average of u in z-bins of width dx over the developed window (final state);
+dp/dx the slope of the section-averaged pressure over the same window.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from radsph.validation import metrics as mt
+from radsph.validation.cases._channel import channel_walls, cross_section, fluid_block
+from radsph.validation.cases._common import (
+    AV_WATER,
+    DIST_FACTOR,
+    NY,
+    RESERVE_MARGIN,
+    CaseBuilder,
+    estimate_dt,
+    h_of,
+)
+from radsph.validation.references import water_eos
+
+NAME = "OB-5"
+TITLE = "Poiseuille flow with inlet and outlet"
+RESOLUTIONS = {"default": (10,), "long": (10, 20, 40)}  # H / dx
+VARIANTS = {"default": (None,), "long": (None,)}
+EXACT = True
+CONVERGENCE = "profile L2 error"
+RHO0, H, U, RE = 1000.0, 0.1, 1.0, 50.0
+NU = U * H / RE
+C0 = 15.0
+TOLERANCE = {"profile L2 error": 0.02, "dp/dx": 0.03, "mass rate": 0.005}
+
+
+def entrance_length() -> float:
+    return H * (0.631 / (1 + 0.044 * RE) + 0.0442 * RE)
+
+
+def build(resolution: int, variant=None) -> CaseBuilder:
+    dx = H / resolution
+    h = h_of(dx)
+    nz = resolution
+    long = resolution > RESOLUTIONS["default"][-1]
+    L = (8.0 if long else 6.0) * H
+    tstop = (3.0 if long else 2.0) * L / U
+    mp = RHO0 * dx**3
+    b = CaseBuilder(NAME, f"{TITLE}, H/dx = {resolution}", resolution, variant)
+    b.add_part(1, "water", mp, water_eos(RHO0, C0), NU, AV_WATER)
+    fluid = b.add_particles(1, fluid_block(0.0, L + 2 * h, nz, dx))
+    channel_walls(b, H, dx, "TIED")
+    b.add_inivel((U, 0.0, 0.0), b.add_gene_group(fluid, "fluid"))
+    dist = DIST_FACTOR * h
+    fct_u = b.constant_function(U, tstop, "inlet velocity")
+    b.add_inlet(1, cross_section(0.0, nz, dx), (1.0, 0.0, 0.0), dx, dist, fct_u, RHO0)
+    fct_p = b.constant_function(0.0, tstop, "outlet pressure")
+    out = b.add_outlet(1, cross_section(L, nz, dx), (-1.0, 0.0, 0.0), dx, dist, fct_p=fct_p,
+                       scale_p=1.0)
+    sections = {f"x={f:g}L": b.add_section(1, cross_section(f * L, nz, dx), (1.0, 0.0, 0.0),
+                                           dx, title=f"section x={f:g}L")
+                for f in (0.25, 0.5, 0.75)}
+    b.add_th_flow(list(sections.values()) + [out])
+    n_seg = NY * nz
+    b.add_reserve(1, RESERVE_MARGIN * n_seg * U * tstop / dx + n_seg)
+    dt = estimate_dt(h, C0, AV_WATER, NU)
+    window = (1.2 * entrance_length() + 0.5 * H, L - 1.5 * H)
+    b.finish(tstop, dt_th=max(dt, tstop / 2000), dt_est=dt, dx=dx, h=h, c0=C0, L=L, H=H,
+             nu=NU, window=window, t_avg=L / U, area=H * NY * dx, sections=sections,
+             outlet=out)
+    return b
+
+
+def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant=None):
+    return build(resolution, variant).write(folder)
+
+
+def profile(z):
+    z = np.asarray(z, float)
+    return 6.0 * U * (z / H) * (1.0 - z / H)
+
+
+def reference(setup: dict | None = None) -> dict:
+    s = setup or build(RESOLUTIONS["default"][0]).meta
+    z = np.linspace(0.0, H, 101)
+    return dict(dpdx=-12.0 * RHO0 * NU * U / H**2, mdot=RHO0 * U * s["area"], u_c=1.5 * U,
+                curves={"u(z)": dict(x=z, y=profile(z))})
+
+
+def measure(result, setup: dict) -> dict:
+    f = mt.active_fields(result.state)
+    x, z = f["x"][:, 0], f["x"][:, 2]
+    lo, hi = setup["window"]
+    keep = (x > lo) & (x < hi) & (f["zone"] == 0)
+    dx = setup["dx"]
+    edges = np.linspace(0.0, H, int(round(H / dx)) + 1)
+    zc, um = mt.binned_mean(z[keep], f["v"][keep, 0], edges)
+    ok = np.isfinite(um)
+    out: dict = dict(curves={"u(z)": dict(x=zc, y=um, xlabel="z [m]", ylabel="u [m/s]")})
+    out["profile_l2"] = mt.l2_relative(um[ok], profile(zc[ok])) if ok.any() else np.nan
+    out["u_c"] = float(np.interp(0.5 * H, zc[ok], um[ok])) if ok.any() else np.nan
+    xe = np.arange(lo, hi + dx / 2, dx)
+    xc, pm = mt.binned_mean(x[keep], f["p"][keep], xe)
+    okp = np.isfinite(pm)
+    out["dpdx"] = float(np.polyfit(xc[okp], pm[okp], 1)[0]) if okp.sum() > 2 else np.nan
+    th = result.th
+    t = mt.th_time(th)
+    flows = mt.th_columns(th, "SPH_FLOW", setup["th"]["SPH_FLOW"], "FLOW")
+    t0 = setup["tstop"] - setup["t_avg"]
+    out["rates"] = {k: mt.slope(t, flows[int(i)], t0, setup["tstop"])
+                    for k, i in list(setup["sections"].items()) + [("outlet", setup["outlet"])]
+                    if int(i) in flows}
+    return out
+
+
+def compare(measured: dict, ref: dict) -> list[mt.Row]:
+    rows = [mt.norm_row("profile L2 error", measured["profile_l2"],
+                        TOLERANCE["profile L2 error"], "tolerance stated at H/dx = 40"),
+            mt.rel_row("centreline u_c", ref["u_c"], measured["u_c"], np.nan),
+            mt.rel_row("dp/dx", ref["dpdx"], measured["dpdx"], TOLERANCE["dp/dx"])]
+    rows[1].passed, rows[1].note = True, "reported only"
+    for k, rate in measured["rates"].items():
+        rows.append(mt.rel_row(f"mass rate {k}", ref["mdot"], rate, TOLERANCE["mass rate"]))
+    return rows

@@ -1,0 +1,130 @@
+"""OB-8a: planar jet impinging normally on a flat plate (IN, OUT-c, free-streamline reference).
+
+Set-up after shared/cases/README.md OB-8 (DualSPHysics ``08_ImpingingJet`` geometry): jet
+thickness b = 0.03 m, V = 20 m/s, inlet 4 b above the plate (quads of side dx, normal -z),
+plate = ``/SPHBCS/SLIDE`` plane z = 0, OUT-c outlets (``fct_IDP = 0``) at x = +-6.7 b across
+the sheets (z in [0, b]), rho0 = 1000, c0 = 230 m/s, inviscid, **g = 0** (the README's choice
+for the exact Cp comparison).  The domain starts empty.  Quasi-2-D slab of NY layers.
+
+Reference (exact, ``data/analytic/jet_normal_plate_pressure.csv``): Cp(x/b) = 1 - s^2 along the
+plate, stagnation Cp = 1, force per unit width F = rho V^2 b, flux split Q/2 per side.
+
+Measured from the final state (the result carries one state): Cp of the first particle layer
+(z < dx) in x-bins of width dx, the force as the integral of that pressure, the stagnation Cp as
+the mean over the particles within 2 h of the stagnation point; the flux split from the outlet
+``/TH/SPH_FLOW`` rates over the last 10 b/V.  The README asks for the force averaged over 10 b/V;
+one final state gives an instantaneous value, so the force tolerance is applied as stated but
+the row notes it.  The Cp tolerance (0.05) is stated for b/dx >= 30 and only applied there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from radsph.validation import metrics as mt
+from radsph.validation.cases._common import (
+    AV_WATER,
+    DIST_FACTOR,
+    NY,
+    RESERVE_MARGIN,
+    CaseBuilder,
+    centres,
+    estimate_dt,
+    grid,
+    h_of,
+)
+from radsph.validation.references import jet_plate_table, water_eos
+
+NAME = "OB-8"
+TITLE = "Planar jet on a normal flat plate"
+RESOLUTIONS = {"default": (10,), "long": (20, 30)}  # b / dx
+VARIANTS = {"default": (None,), "long": (None,)}
+EXACT = False
+RHO0, B, V, C0 = 1000.0, 0.03, 20.0, 230.0
+Z_IN = 4 * B
+TOLERANCE = {"force": 0.02, "stagnation Cp": 0.05, "Cp": 0.05, "flux split": 0.02}
+
+
+def build(resolution: int, variant=None) -> CaseBuilder:
+    dx = B / resolution
+    h = h_of(dx)
+    nb = resolution
+    X = round(6.7 * B / dx) * dx
+    tstop = (Z_IN + 2 * X) / V + 10 * B / V
+    b = CaseBuilder(NAME, f"{TITLE}, b/dx = {resolution}", resolution, variant)
+    b.add_part(1, "water", RHO0 * dx**3, water_eos(RHO0, C0), 0.0, AV_WATER)
+    b.add_slab_planes(NY * dx)
+    b.add_plane((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), "SLIDE", "plate z=0")
+    dist = DIST_FACTOR * h
+    fct_v = b.constant_function(V, tstop, "jet velocity")
+    inlet = grid(centres(-0.5 * B, nb, dx), centres(0.0, NY, dx), [Z_IN])
+    b.add_inlet(1, inlet, (0.0, 0.0, -1.0), dx, dist, fct_v, RHO0, title="jet inlet")
+    sheet = lambda x: grid([x], centres(0.0, NY, dx), centres(0.0, nb, dx))  # noqa: E731
+    right = b.add_outlet(1, sheet(X), (-1.0, 0.0, 0.0), dx, dist, title="outlet x=+X")
+    left = b.add_outlet(1, sheet(-X), (1.0, 0.0, 0.0), dx, dist, title="outlet x=-X")
+    b.add_th_flow([right, left])
+    n_seg = nb * NY
+    n_inj = n_seg * V * tstop / dx
+    b.add_reserve(1, RESERVE_MARGIN * n_inj + n_seg)
+    dt = estimate_dt(h, C0, AV_WATER)
+    n_steady = int((Z_IN * B + 2 * X * 0.5 * B) / dx**2 * NY)
+    b.finish(tstop, dt_th=max(dt, tstop / 2000), dt_est=dt, n_max=n_steady, dx=dx, h=h, c0=C0,
+             b=B, V=V, X=X, t_avg=10 * B / V, width=NY * dx, outlets=dict(right=right, left=left))
+    return b
+
+
+def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant=None):
+    return build(resolution, variant).write(folder)
+
+
+def reference(setup: dict | None = None) -> dict:
+    s = setup or build(RESOLUTIONS["default"][0]).meta
+    tab = jet_plate_table()
+    xb = np.concatenate([-tab["x_over_b"][::-1], tab["x_over_b"][1:]])
+    cp = np.concatenate([tab["Cp"][::-1], tab["Cp"][1:]])
+    return dict(force=RHO0 * V**2 * B, cp_stag=1.0, xb=xb, cp=cp,
+                half_rate=0.5 * RHO0 * V * B * s["width"], b_over_dx=s["resolution"],
+                curves={"Cp(x/b)": dict(x=xb, y=cp)})
+
+
+def measure(result, setup: dict) -> dict:
+    f = mt.active_fields(result.state)
+    x, z = f["x"][:, 0], f["x"][:, 2]
+    dx, h, X = setup["dx"], setup["h"], setup["X"]
+    q = 0.5 * RHO0 * V**2
+    layer = z < dx
+    edges = np.arange(-X, X + dx / 2, dx)
+    xc, pm = mt.binned_mean(x[layer], f["p"][layer], edges)
+    ok = np.isfinite(pm)
+    out: dict = dict(curves={"Cp(x/b)": dict(x=xc[ok] / B, y=pm[ok] / q, xlabel="x / b",
+                                             ylabel="Cp")})
+    out["xb"], out["cp"] = xc[ok] / B, pm[ok] / q
+    out["force"] = float(np.sum(pm[ok]) * dx)
+    stag = (np.abs(x) < 2 * h) & (z < 2 * h)
+    out["cp_stag"] = float(np.mean(f["p"][stag]) / q) if stag.any() else np.nan
+    th = result.th
+    t = mt.th_time(th)
+    flows = mt.th_columns(th, "SPH_FLOW", setup["th"]["SPH_FLOW"], "FLOW")
+    t0 = setup["tstop"] - setup["t_avg"]
+    out["rates"] = {k: mt.slope(t, flows[int(i)], t0, setup["tstop"])
+                    for k, i in setup["outlets"].items() if int(i) in flows}
+    return out
+
+
+def compare(measured: dict, ref: dict) -> list[mt.Row]:
+    rows = [mt.rel_row("force per unit width [N/m]", ref["force"], measured["force"],
+                       TOLERANCE["force"], "final state, not time-averaged"),
+            mt.rel_row("stagnation Cp", 1.0, measured["cp_stag"], TOLERANCE["stagnation Cp"])]
+    keep = np.abs(measured["xb"]) <= 3.0
+    err = float(np.max(np.abs(measured["cp"][keep] - np.interp(measured["xb"][keep], ref["xb"],
+                                                               ref["cp"])))) if keep.any() \
+        else np.nan
+    if ref["b_over_dx"] >= 30:
+        rows.append(mt.norm_row("max |Cp error|, |x/b| <= 3", err, TOLERANCE["Cp"]))
+    else:
+        rows.append(mt.Row("max |Cp error|, |x/b| <= 3", 0.0, err, err, np.nan, True, "norm",
+                           "reported only (tolerance stated for b/dx >= 30)"))
+    for k, rate in measured["rates"].items():
+        rows.append(mt.rel_row(f"flux {k} outlet", ref["half_rate"], rate,
+                               TOLERANCE["flux split"]))
+    return rows
