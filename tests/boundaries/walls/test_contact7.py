@@ -325,3 +325,26 @@ def test_from_model_stiffness_and_gap():
     c.compute_forces(state, nodes, t=0.0, dt=1e-6)
     assert state.a[0, 2] == pytest.approx(3e4 * 0.009 * 0.01 / 0.001, rel=1e-12)
     assert state.a[1, 2] == 0.0
+
+
+def test_rows_permuted_by_a_resort_keep_the_same_contacts():
+    rng = np.random.default_rng(3)
+    xyz, segs = floor_mesh(3, 3, 0.3, 0.3)
+    pts = rng.uniform([0, 0, -0.02], [0.3, 0.3, 0.02], (50, 3))
+    nodes, state, sec = make_nodes(xyz, pts)
+    state.mass[:] = 1.0
+    state.active[::7] = 0  # reserve particles: in the group, not treated
+    c = Contact7(1, sec, segs, np.full(len(segs), 0.03), np.full(len(segs), 10.0))
+    c.compute_forces(state, nodes, t=0.0, dt=1e-4)
+    by_node = state.a[nodes.particle_row[sec]].copy()
+    reaction = c.reaction.copy()
+    perm = rng.permutation(state.n)
+    state.permute(perm)
+    inverse = np.empty_like(perm)
+    inverse[perm] = np.arange(perm.size)
+    nodes.particle_row[sec] = inverse[nodes.particle_row[sec]]
+    state.a[:] = 0.0
+    c.compute_forces(state, nodes, t=0.0, dt=1e-4)
+    np.testing.assert_array_equal(state.a[nodes.particle_row[sec]], by_node)
+    np.testing.assert_array_equal(c.reaction, reaction)
+    assert np.all(by_node[::7] == 0) and c.n_builds == 1

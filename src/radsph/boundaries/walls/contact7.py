@@ -450,6 +450,46 @@ def _scatter_reaction(cand, segs, pF, pH, pE, pOn, node_a, reaction):
     return energy, n
 
 
+@njit(parallel=True, cache=True)
+def _gather_secondaries(sec_nodes, particle_row, active, x, v, mass, rows, live, xs, vs, ms):
+    """Particle row, activity, position, velocity and mass of every secondary."""
+    for i in prange(sec_nodes.shape[0]):
+        r = particle_row[sec_nodes[i]]
+        rows[i] = r
+        if r < 0:
+            live[i] = 0
+            continue
+        live[i] = 1 if active[r] == 1 else 0
+        for d in range(3):
+            xs[i, d] = x[r, d]
+            vs[i, d] = v[r, d]
+        ms[i] = mass[r]
+
+
+@njit(cache=True)
+def _max_displacement(x, x_ref, idx, live):
+    """max |x[idx[k]] - x_ref[k]| over k with live[k] (all when live is empty) [L]."""
+    best = 0.0
+    for k in range(idx.shape[0]):
+        if live.shape[0] and live[k] == 0:
+            continue
+        j = idx[k]
+        d2 = (x[j, 0] - x_ref[k, 0]) ** 2 + (x[j, 1] - x_ref[k, 1]) ** 2 \
+            + (x[j, 2] - x_ref[k, 2]) ** 2
+        best = max(best, d2)
+    return math.sqrt(best)
+
+
+@njit(parallel=True, cache=True)
+def _add_forces(rows, live, Fsec, a):
+    """a[rows[i]] += Fsec[i] for the live secondaries (rows are distinct)."""
+    for i in prange(rows.shape[0]):
+        if live[i] == 1:
+            r = rows[i]
+            for d in range(3):
+                a[r, d] += Fsec[i, d]
+
+
 # --------------------------------------------------------------------------- the interface
 
 
@@ -524,6 +564,7 @@ class Contact7:
         self._dt_kin = np.full(nsec, np.inf)
         self._dt_pen = np.full(nsec, np.inf)
         self._Fsec = np.zeros((nsec, 3))
+        self._xs = np.zeros((0, 3))
 
     # ------------------------------------------------------------------ construction
 
@@ -597,12 +638,17 @@ class Contact7:
     # ------------------------------------------------------------------ search
 
     def _gather(self, state: ParticleState, nodes: NodeState):
-        rows = nodes.particle_row[self.sec_nodes]
-        ok = rows >= 0
-        safe = np.where(ok, rows, 0)
-        live = (ok & (state.active[safe] == 1)).astype(np.uint8)
-        xs = np.ascontiguousarray(state.x[safe])
-        return rows, safe, live, xs
+        n = self.sec_nodes.shape[0]
+        if self._xs.shape[0] != n:
+            self._rows = np.empty(n, np.int64)
+            self._live = np.empty(n, np.uint8)
+            self._xs = np.empty((n, 3))
+            self._vs = np.empty((n, 3))
+            self._ms = np.empty(n)
+            self._idx = np.arange(n, dtype=np.int64)
+        _gather_secondaries(self.sec_nodes, nodes.particle_row, state.active, state.x, state.v,
+                            state.mass, self._rows, self._live, self._xs, self._vs, self._ms)
+        return self._rows, self._live, self._xs, self._vs, self._ms
 
     def build(self, xs: np.ndarray, live: np.ndarray, xn: np.ndarray) -> None:
         """Rebuild the cell grid and the candidate pairs (d < gap + margin)."""
@@ -641,14 +687,8 @@ class Contact7:
         or when the set of active secondaries changed."""
         if not self._built or not np.array_equal(live, self._live_build):
             return True
-        m = live == 1
-        dp = 0.0
-        if np.any(m):
-            dp = float(np.sqrt(np.max(np.sum((xs[m] - self._x_build[m]) ** 2, axis=1))))
-        dn = 0.0
-        if self.main_nodes.size:
-            dn = float(np.sqrt(np.max(np.sum(
-                (xn[self.main_nodes] - self._xn_build) ** 2, axis=1))))
+        dp = _max_displacement(xs, self._x_build, self._idx, live)
+        dn = _max_displacement(xn, self._xn_build, self.main_nodes, live[:0])
         return dp + dn > self.margin
 
     # ------------------------------------------------------------------ forces
@@ -672,12 +712,10 @@ class Contact7:
         self.dt_penalty = np.inf
         if not self.active_at(t) or self.sec_nodes.size == 0:
             return
-        rows, safe, live, xs = self._gather(state, nodes)
+        rows, live, xs, vs, ms = self._gather(state, nodes)
         xn = np.ascontiguousarray(nodes.x)
         if self.need_build(xs, live, xn):
             self.build(xs, live, xn)
-        vs = np.ascontiguousarray(state.v[safe])
-        ms = np.ascontiguousarray(state.mass[safe])
         before = int(self.removed.sum())
         kernel = _contact_forces_par if xs.shape[0] >= PARALLEL_MIN else _contact_forces_ser
         kernel(xs, vs, ms, live, self.removed, self.cand_start, self.cand,
@@ -686,16 +724,14 @@ class Contact7:
                         self._pF, self._pH, self._pE, self._pOn, self._dt_kin, self._dt_pen)
         if int(self.removed.sum()) != before:
             self._warn_removed(before)
-        m = live == 1
-        state.a[rows[m]] += self._Fsec[m]
+        _add_forces(rows, live, self._Fsec, state.a)
         reaction = np.zeros(3)
         self.energy, self.n_contacts = _scatter_reaction(self.cand, self.segments, self._pF,
                                                          self._pH, self._pE, self._pOn,
                                                          nodes.a, reaction)
         self.reaction = reaction
-        if m.any():
-            self.dt_kinematic = float(np.min(self._dt_kin[m]))
-            self.dt_penalty = float(np.min(self._dt_pen[m]))
+        self.dt_kinematic = float(np.min(self._dt_kin))  # inf on the non-live rows
+        self.dt_penalty = float(np.min(self._dt_pen))
 
     def _warn_removed(self, before: int) -> None:
         idx = np.nonzero(self.removed)[0]
