@@ -22,14 +22,17 @@ class Builder:
     node_xyz: list[tuple[float, float, float]] = field(default_factory=list)
     # family -> user ID -> place of its definition (duplicate detection, 'defined at')
     ids: dict[str, dict[int, Where]] = field(default_factory=dict)
-    # part ID -> internal node indices of its elements (SPH cells, reserve, shells)
-    part_nodes: dict[int, list[int]] = field(default_factory=dict)
+    # part ID -> arrays of internal node indices of its elements (SPH cells, reserve, shells)
+    part_nodes: dict[int, list[np.ndarray]] = field(default_factory=dict)
     sph_node: list[int] = field(default_factory=list)
     sph_part: list[int] = field(default_factory=list)
     sph_flag: list[int] = field(default_factory=list)
     sph_mass: list[float] = field(default_factory=list)
     sph_reserve: list[bool] = field(default_factory=list)
     sph_where: list[Where] = field(default_factory=list)
+    # reserve particles, added in bulk: node IDs, and (part ID, count) per /SPH/RESERVE
+    reserve_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    reserve_parts: list[tuple[int, int]] = field(default_factory=list)
     other_materials: dict[int, str] = field(default_factory=dict)  # mat ID -> keyword
     eos: dict[int, object] = field(default_factory=dict)
     deferred: list[tuple] = field(default_factory=list)
@@ -105,9 +108,17 @@ class Builder:
     def freeze_nodes(self) -> None:
         """Copy staged nodes into the model arrays and the ID -> index map."""
         m = self.model
-        m.node_ids = np.asarray(self.node_ids, dtype=np.int64)
-        m.node_xyz = np.asarray(self.node_xyz, dtype=float).reshape(-1, 3)
-        m.node_index = {int(u): i for i, u in enumerate(self.node_ids)}
+        n_res = len(self.reserve_ids)
+        m.node_ids = np.concatenate([np.asarray(self.node_ids, dtype=np.int64),
+                                     self.reserve_ids])
+        m.node_xyz = np.concatenate([np.asarray(self.node_xyz, dtype=float).reshape(-1, 3),
+                                     np.tile(m.reserve_point, (n_res, 1))])
+        m.node_index = dict(zip(m.node_ids.tolist(), range(len(m.node_ids)), strict=True))
+
+    def part_node_set(self, part_id: int) -> np.ndarray:
+        """Sorted unique internal node indices of the elements of a part."""
+        arrs = self.part_nodes.get(part_id, [])
+        return np.unique(np.concatenate(arrs)) if arrs else np.zeros(0, np.int64)
 
     def add_sph(self, node: int, part_id: int, flag: int, mass: float, reserve: bool,
                 where: Where) -> None:
@@ -117,4 +128,4 @@ class Builder:
         self.sph_mass.append(mass)
         self.sph_reserve.append(reserve)
         self.sph_where.append(where)
-        self.part_nodes.setdefault(part_id, []).append(node)
+        self.part_nodes.setdefault(part_id, []).append(np.array([node]))

@@ -15,21 +15,22 @@ def particle_h(m: Model) -> np.ndarray:
     """
     sph = m.sph
     h = np.full(len(sph.node), np.nan)
-    for r in range(len(sph.node)):
-        pid = int(sph.part_id[r])
-        prop, mat = m.prop_of_part(pid), m.material_of_part(pid)
-        rho = mat.RHO_0 if mat is not None else 0.0
-        flag = int(sph.Flag[r])
-        if flag == 2:
-            vol = sph.MASS[r]
-        elif flag == 1:
-            vol = sph.MASS[r] / rho if rho > 0 else np.nan
-        elif prop is not None and prop.h > 0:
-            h[r] = prop.h
-            continue
+    for pid in np.unique(sph.part_id):
+        sel = sph.part_id == pid
+        prop, mat = m.prop_of_part(int(pid)), m.material_of_part(int(pid))
+        rho = mat.RHO_0 if (mat is not None and mat.RHO_0 > 0) else np.nan
+        flag = sph.Flag[sel]
+        vol = np.where(flag == 2, sph.MASS[sel], sph.MASS[sel] / rho)
+        if prop is not None:
+            v0 = prop.mp / rho
+            vol = np.where(flag == 0, v0, vol)
         else:
-            vol = prop.mp / rho if (prop is not None and rho > 0) else np.nan
-        h[r] = (np.sqrt(2.0) * vol) ** (1.0 / 3.0) if vol > 0 else np.nan
+            vol = np.where(flag == 0, np.nan, vol)
+        with np.errstate(invalid="ignore"):
+            hp = np.where(vol > 0, np.cbrt(np.sqrt(2.0) * vol), np.nan)
+        if prop is not None and prop.h > 0:
+            hp = np.where(flag == 0, prop.h, hp)
+        h[sel] = hp
     return h
 
 

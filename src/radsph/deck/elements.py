@@ -10,6 +10,7 @@ from radsph.deck.units import LENGTH, MASS, VOLUME
 from radsph.model import Reserve, ShellElements
 
 RESERVE_ID0 = 1_000_000_000
+MAX_RESERVE = 10_000_000  # per /SPH/RESERVE
 
 
 def read_sphcel(block: Block, b: Builder) -> None:
@@ -47,27 +48,32 @@ def read_reserve(block: Block, b: Builder) -> None:
     part_id = b.header_id(block, 2, "part_ID")
     c = block.card(0, ctx)
     np_ = c.int(1, 10, "Np")
-    if np_ < 0:
-        ctx.error(c.where(1, 10), block.keyword, "negative number of particles", "Np",
-                  str(np_), "an integer >= 0")
+    if not 0 <= np_ <= MAX_RESERVE:
+        ctx.error(c.where(1, 10), block.keyword, "invalid number of particles", "Np",
+                  str(np_), f"an integer from 0 to {MAX_RESERVE}")
         np_ = 0
     if b.register("reserve", part_id, block.where(), block.keyword, "part_ID"):
         b.model.reserves[part_id] = Reserve(part_id, np_, c.where(1, 10))
 
 
 def create_reserve(b: Builder) -> None:
-    """Add the reserve nodes (at the reserve point, IDs >= 1e9) and their inactive particles."""
+    """Add the reserve nodes (at the reserve point, IDs >= 1e9) and their inactive particles.
+
+    The reserve point is min corner - 0.25 * extent of the node box of the deck.
+    """
     m = b.model
     xyz = np.asarray(b.node_xyz, float).reshape(-1, 3)
     if len(xyz):
         lo, hi = xyz.min(axis=0), xyz.max(axis=0)
         m.reserve_point = lo - 0.25 * (hi - lo)
-    next_id = max([RESERVE_ID0 - 1, *b.node_ids]) + 1 if b.node_ids else RESERVE_ID0
-    for part_id, res in m.reserves.items():
-        for _ in range(res.Np):
-            node = b.add_node(next_id, m.reserve_point)
-            b.add_sph(node, part_id, 0, 0.0, True, res.where)
-            next_id += 1
+    first = max(RESERVE_ID0, max(b.node_ids, default=0) + 1)
+    total = sum(r.Np for r in m.reserves.values())
+    b.reserve_ids = np.arange(first, first + total, dtype=np.int64)
+    b.reserve_parts = [(pid, r.Np) for pid, r in m.reserves.items()]
+    start = len(b.node_ids)
+    for pid, count in b.reserve_parts:
+        b.part_nodes.setdefault(pid, []).append(np.arange(start, start + count))
+        start += count
 
 
 def read_shell(block: Block, b: Builder) -> None:
@@ -104,7 +110,7 @@ def read_shell(block: Block, b: Builder) -> None:
         conn.append(nodes)
         phi.append(ph)
         thick.append(th)
-        b.part_nodes.setdefault(part_id, []).extend(nodes)
+        b.part_nodes.setdefault(part_id, []).append(np.array(nodes))
     b.model.shells.append(ShellElements(
         part_id, kind, np.array(ids, np.int64), np.array(conn, np.int64).reshape(-1, 4),
         np.array(phi, float), np.array(thick, float), block.where()))

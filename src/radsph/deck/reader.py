@@ -105,9 +105,16 @@ def _run(block: Block, fn: Handler, b: Builder) -> None:
 
 
 def _finish_sph(b: Builder) -> None:
-    b.model.sph = SPHCells(np.array(b.sph_node, np.int64), np.array(b.sph_part, np.int64),
-                           np.array(b.sph_flag, np.int64), np.array(b.sph_mass, float),
-                           np.array(b.sph_reserve, bool))
+    """Particle rows: the /SPHCEL cells in deck order, then the reserve particles."""
+    n_user, n_res = len(b.node_ids), len(b.reserve_ids)
+    res_part = np.concatenate([np.full(c, p, np.int64) for p, c in b.reserve_parts]) \
+        if b.reserve_parts else np.zeros(0, np.int64)
+    b.model.sph = SPHCells(
+        np.concatenate([np.array(b.sph_node, np.int64), np.arange(n_user, n_user + n_res)]),
+        np.concatenate([np.array(b.sph_part, np.int64), res_part]),
+        np.concatenate([np.array(b.sph_flag, np.int64), np.zeros(n_res, np.int64)]),
+        np.concatenate([np.array(b.sph_mass, float), np.zeros(n_res)]),
+        np.concatenate([np.zeros(len(b.sph_node), bool), np.ones(n_res, bool)]))
 
 
 def _unsupported(blocks: list[Block], b: Builder, ignore: bool) -> None:

@@ -25,22 +25,26 @@ def id_list(block: Block, b: Builder, name: str, start: int = 1) -> list[tuple[i
     return out
 
 
+def _cat(arrays: list[np.ndarray]) -> np.ndarray:
+    return np.concatenate(arrays).astype(np.int64) if arrays else np.zeros(0, np.int64)
+
+
 def read_grnod(block: Block, b: Builder) -> None:
     """Resolve a node group to sorted unique internal node indices (negative IDs remove)."""
     ctx = b.ctx
     kind = block.parts[1]
     uid = b.header_id(block, 2, "grnod_ID")
-    add: set[int] = set()
-    remove: set[int] = set()
+    add: list[np.ndarray] = []
+    remove: list[np.ndarray] = []
     if kind == "NODE":
         for v, c, c1 in id_list(block, b, "node_ID"):
             idx = b.node(abs(v), c.where(c1, c1 + 9), block.keyword, "node_ID")
             if idx >= 0:
-                (remove if v < 0 else add).add(idx)
+                (remove if v < 0 else add).append(np.array([idx]))
     elif kind == "PART":
         for v, c, c1 in id_list(block, b, "part_ID"):
             if b.ref("part", abs(v), c.where(c1, c1 + 9), block.keyword, "part_ID", False):
-                (remove if v < 0 else add).update(b.part_nodes.get(abs(v), []))
+                (remove if v < 0 else add).append(b.part_node_set(abs(v)))
     else:  # GENE: pairs first last
         ids = np.asarray(b.model.node_ids)
         for i in range(1, len(block.lines)):
@@ -56,8 +60,8 @@ def read_grnod(block: Block, b: Builder) -> None:
                               "last", str(last), f"an ID >= first ({first})")
                     continue
                 sel = np.nonzero((ids >= first) & (ids <= last))[0]
-                add.update(int(s) for s in sel)
-    nodes = np.array(sorted(add - remove), dtype=np.int64)
+                add.append(sel)
+    nodes = np.setdiff1d(np.unique(_cat(add)), _cat(remove))
     if b.register("node group", uid, block.where(), block.keyword, "grnod_ID"):
         b.model.groups[uid] = NodeGroup(uid, kind, block.title(), nodes, block.where())
 
