@@ -299,6 +299,23 @@ class Simulation:
         return status, reason
 
 
+SMALL_MODEL = 20000  # particles below which one thread is faster than the thread pool
+
+
+def set_threads(threads: int | None, model: Model) -> int:
+    """Numba thread count: as asked, else 1 for small models, else all cores.
+
+    Results do not depend on it (every kernel is a per-particle gather).
+    """
+    import numba
+
+    if not threads:
+        n = 0 if model.sph is None else int(model.sph.node.shape[0])
+        threads = 1 if n < SMALL_MODEL else numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(int(min(threads, numba.config.NUMBA_NUM_THREADS)))
+    return numba.get_num_threads()
+
+
 def run(path, out=None, threads=None, engine=None, ignore_unsupported=False,
         quiet=True, write_outputs=True, tstop=None, restart=None,
         checkpoint_every=0, checkpoint_path=None) -> RunResult:
@@ -310,14 +327,11 @@ def run(path, out=None, threads=None, engine=None, ignore_unsupported=False,
     from radsph.checkpoint import read_checkpoint, restore
     from radsph.deck import read_deck
 
-    if threads:
-        import numba
-
-        numba.set_num_threads(int(threads))
     payload = read_checkpoint(restart) if restart else None
     if payload is not None and path is None:
         path = payload["deck"]
     model = read_deck(path, engine=engine, ignore_unsupported=ignore_unsupported)
+    set_threads(threads, model)
     sim = Simulation(model, out, write_outputs=write_outputs, quiet=quiet)
     if payload is not None:
         restore(sim, payload)

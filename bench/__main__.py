@@ -1,0 +1,93 @@
+"""``python -m bench [--sizes 25000,100000] [--steps 50] [--case channel|dam] [--threads N]``
+
+Prints, per benchmark deck: particle-steps per second, seconds per step split by phase
+(neighbours, correction, density, material, forces, inout, kinematics, integration,
+output), the JIT warm-up time, peak memory per particle, the Numba thread count and the
+CPU model.  Figures, not timed tests: see bench/RESULTS.md for the recorded ones.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import resource
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def bench_one(path: Path, steps: int, warmup: int) -> dict:
+    from radsph.cycle import Simulation
+    from radsph.deck import read_deck
+
+    model = read_deck(path)
+    t0 = time.perf_counter()
+    sim = Simulation(model, write_outputs=False)
+    for _ in range(warmup):
+        sim.step()
+    t_warm = time.perf_counter() - t0
+    sim.timers.clear()
+    n0 = sim.accounting.n_active
+    t1 = time.perf_counter()
+    for _ in range(steps):
+        sim.step()
+    wall = time.perf_counter() - t1
+    n = 0.5 * (n0 + sim.accounting.n_active)
+    peak_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # kB on Linux
+    return dict(deck=path.name, particles=int(n), steps=steps, wall=wall,
+                psps=n * steps / wall, warmup=t_warm, timers=dict(sim.timers),
+                bytes_per_particle=peak_kb * 1024 / max(n, 1))
+
+
+def report(r: dict, out=sys.stdout) -> None:
+    print(f"{r['deck']}: {r['particles']} particles, {r['steps']} steps, "
+          f"{r['wall']:.2f} s -> {r['psps']:.3e} particle-steps/s "
+          f"(warm-up incl. JIT {r['warmup']:.1f} s)", file=out)
+    total = sum(r["timers"].values())
+    for name, sec in sorted(r["timers"].items(), key=lambda kv: -kv[1]):
+        print(f"    {name:<12} {sec / r['steps'] * 1e3:9.2f} ms/step  {100 * sec / total:5.1f} %",
+              file=out)
+    print(f"    peak memory (process RSS) {r['bytes_per_particle']:.0f} B/particle", file=out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m bench", description=__doc__.splitlines()[0])
+    p.add_argument("--case", choices=["channel", "dam"], default="channel")
+    p.add_argument("--sizes", default="25000,100000")
+    p.add_argument("--steps", type=int, default=30)
+    p.add_argument("--warmup", type=int, default=3)
+    p.add_argument("--threads", type=int, default=0)
+    p.add_argument("--folder", default=None)
+    args = p.parse_args(argv)
+
+    import numba
+
+    from bench import decks
+
+    if args.threads:
+        numba.set_num_threads(args.threads)
+    print(f"CPU: {cpu_model()}; Numba threads: {numba.get_num_threads()}; "
+          f"Python {platform.python_version()}, Numba {numba.__version__}")
+    folder = Path(args.folder or tempfile.mkdtemp(prefix="radsph_bench_"))
+    for size in (int(s) for s in args.sizes.split(",")):
+        if args.case == "channel":
+            path = decks.channel(size, folder, steps_hint=args.steps + args.warmup)
+        else:
+            path = decks.dam_break(size, folder)
+        report(bench_one(path, args.steps, args.warmup))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
