@@ -70,6 +70,15 @@ CASES = [
      "Dist", "overlaps the zone of /SPH/INOUT/1"),
     ("outlet normal reversed", E(E(CH, 251, CH.split("\n")[251]), 252, CH.split("\n")[250]),
      249, "XM1..ZM2", "swap M1 and M2"),
+    ("reserve of an unknown part", E(CH, 234, "/SPH/RESERVE/5"), 234, "part_ID",
+     "unknown part"),
+    ("SPHBCS invalid Ilev", E(CH, 282, "         Y         1         0                   3"),
+     282, "Ilev", "invalid Ilev"),
+    ("outlet with one node ID", E(CH, 249, OUT1[:50] + "         5" + OUT1[60:]), 249,
+     "node_ID1..3", "give all three node IDs"),
+    ("unknown sensor", INS(CH, 292, ["/GRAV/1", "g", "         0         Z         0"
+                                     "         4         0"]), 294, "sensor_ID",
+     "unknown sensor"),
     ("letters in a real", E(CH, 107, "      1001                   0                 abc"
      "                   0"), 107, "Y", "not a real number"),
     ("letters in an integer", E(CH, 235, "       2x0"), 235, "Np", "not an integer"),
@@ -148,3 +157,8 @@ def test_engine_errors(tmp_path, capsys):
     assert rc == 2
     assert "case_0001.rad:2" in err and "field 'Tstop'" in err
     assert "case_0001.rad:3" in err and "STOP, DEL or KILL" in err
+
+
+def test_engine_without_run(tmp_path, capsys):
+    rc, _, err = check(write_pair(tmp_path, CH, engine="/DT\n0.8 0\n/END\n"), capsys)
+    assert rc == 2 and "no /RUN" in err and "case_0001.rad:1" in err

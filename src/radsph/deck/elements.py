@@ -52,6 +52,7 @@ def read_reserve(block: Block, b: Builder) -> None:
         ctx.error(c.where(1, 10), block.keyword, "invalid number of particles", "Np",
                   str(np_), f"an integer from 0 to {MAX_RESERVE}")
         np_ = 0
+    b.later("part", part_id, block.where(), block.keyword, "part_ID", False)
     if b.register("reserve", part_id, block.where(), block.keyword, "part_ID"):
         b.model.reserves[part_id] = Reserve(part_id, np_, c.where(1, 10))
 

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import os
 import re
 
 from radsph.deck.context import Context, Line
 from radsph.deck.fields import parse_int, parse_real
 from radsph.deck.lines import Block, read_lines, split_blocks
+from radsph.errors import Where
 from radsph.model import Engine
 
 _SEP = re.compile(r"[\s,]+")
@@ -50,11 +52,13 @@ def _int_part(block: Block, ctx: Context, k: int, name: str, default: int) -> in
 def read_engine(path: str, ctx: Context, unsupported: list) -> Engine:
     """Read the engine keywords; unknown ones are appended to ``unsupported`` (Block list)."""
     eng = Engine(file=path)
+    seen_run = False
     for blk in split_blocks(read_lines(path, ctx, free=True), ctx, free=True):
         p = blk.parts
         key = p[0]
         try:
             if key == "RUN":
+                seen_run = True
                 eng.runname = blk.raw_parts[1] if len(p) > 1 else ""
                 eng.run_number = _int_part(blk, ctx, 2, "run_number", 1)
                 eng.Tstop = _values(blk, ctx, ["Tstop"], 1)[0]
@@ -106,4 +110,7 @@ def read_engine(path: str, ctx: Context, unsupported: list) -> Engine:
                 unsupported.append(blk)
         except Exception as exc:  # never a traceback for bad input
             ctx.error(blk.where(), blk.keyword, f"could not read ({type(exc).__name__}: {exc})")
+    if not seen_run and os.path.isfile(path):
+        ctx.error(Where(path, 1), "/RUN", "the engine deck has no /RUN", "Tstop", "",
+                  "/RUN/runname/1 followed by the end time")
     return eng

@@ -33,6 +33,7 @@ def read_grav(block: Block, b: Builder) -> None:
     b.later("function", g.funct_IDT, c.where(1, 10), kw, "funct_IDT")
     b.later("skew", g.skew_ID, c.where(21, 30), kw, "skew_ID")
     b.later("node group", g.grnod_ID, c.where(41, 50), kw, "grnod_ID")
+    b.later("sensor", g.sensor_ID, c.where(31, 40), kw, "sensor_ID")
     if b.register("GRAV", uid, block.where(), kw, "grav_ID"):
         b.model.gravs.append(g)
 
@@ -52,6 +53,7 @@ def read_inivel(block: Block, b: Builder) -> None:
                   "the ID of a /GRNOD")
     b.later("node group", v.grnod_ID, c.where(61, 70), kw, "grnod_ID")
     b.later("skew", v.skew_ID, c.where(71, 80), kw, "skew_ID")
+    b.later("sensor", v.sens_ID, c3.where(21, 30), kw, "sens_ID")
     if b.register("INIVEL", uid, block.where(), kw, "inivel_ID"):
         b.model.inivels.append(v)
 
@@ -89,5 +91,6 @@ def read_impvel(block: Block, b: Builder) -> None:
     b.later("skew", v.skew_ID, c.where(21, 30), kw, "skew_ID")
     b.later("frame", v.frame_ID, c.where(51, 60), kw, "frame_ID")
     b.later("node group", v.grnod_ID, c.where(41, 50), kw, "grnod_ID", False)
+    b.later("sensor", v.sensor_ID, c.where(31, 40), kw, "sensor_ID")
     if b.register("IMPVEL", uid, block.where(), kw, "impvel_ID"):
         b.model.impvels.append(v)

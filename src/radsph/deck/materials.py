@@ -39,7 +39,8 @@ def read_material(block: Block, b: Builder) -> None:
         c = block.card(2, ctx)
         mat.Nu = c.real(1, 20, "Nu", KIN_VISC)
         pmin = c.real(21, 40, "Pmin", PRESSURE)
-        if len(block.lines) > 3:  # legacy embedded EOS: C0..C3 / Pmin Psh / C4 C5 E0
+        if any(ln.text.strip() for ln in block.lines[3:6]):
+            # legacy embedded EOS: C0..C3 / Pmin Psh / C4 C5 E0
             c4, c5, c6 = block.card(3, ctx), block.card(4, ctx), block.card(5, ctx)
             eos = EOSPolynomial(uid, block.title(), where=block.where())
             eos.C0, eos.C1, eos.C2, eos.C3 = c4.reals(4, ["C0", "C1", "C2", "C3"], PRESSURE)

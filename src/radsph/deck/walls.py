@@ -147,6 +147,7 @@ def read_rbody(block: Block, b: Builder) -> None:
     b.later("skew", r.Skew_ID, c2.where(21, 30), kw, "Skew_ID")
     b.later("node group", r.grnd_ID, c2.where(61, 70), kw, "grnd_ID", False)
     b.later("surface", r.surf_ID, c2.where(91, 100), kw, "surf_ID")
+    b.later("sensor", r.sens_ID, c2.where(11, 20), kw, "sens_ID")
     if b.register("RBODY", uid, block.where(), kw, "rbody_ID"):
         b.model.rbodies.append(r)
 
@@ -213,5 +214,6 @@ def read_inter7(block: Block, b: Builder) -> None:
     b.later("node group", it.grnd_IDs, c[0].where(1, 10), kw, "grnd_IDs", False)
     b.later("surface", it.surf_IDm, c[0].where(11, 20), kw, "surf_IDm", False)
     b.later("function", it.fct_IDF, c7.where(61, 70), kw, "fct_IDF")
+    b.later("sensor", it.sens_ID, c7.where(51, 60), kw, "sens_ID")
     if b.register("interface", uid, block.where(), kw, "inter_ID"):
         b.model.inter7.append(it)
