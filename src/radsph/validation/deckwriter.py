@@ -4,7 +4,7 @@ Layout rules (shared/spec/radioss_sph_inout.md sec. 1.0):
 
 * integers take 10 columns, right-aligned (``%10d``);
 * reals take 20 columns, right-aligned, written with the shortest text that reads back to
-  the same double (``repr``), or with fewer significant digits when that does not fit;
+  the same double (``repr``), or with 14 to 16 significant digits when that does not fit;
 * titles take up to 100 columns, left-aligned;
 * keyword strings in a 10-column field (``/SPHBCS`` ``Dir``, ``/GRAV`` ``DIR``, ``/TH``
   variable names) are left-aligned;
@@ -50,15 +50,35 @@ def fmt_real(value: float | None) -> str:
         raise ValueError(f"real field must be finite, got {value!r}")
     if x == 0.0:
         x = 0.0  # no '-0.0'
-    text = repr(x)
+    text = _compact(repr(x))
     if len(text) > REAL_WIDTH:
         for digits in range(17, 5, -1):
-            text = "%.*g" % (digits, x)
+            text = _compact("%.*e" % (digits - 1, x))
+            if len(text) > REAL_WIDTH:
+                text = _leading_dot("%.*e" % (digits - 1, x))
             if len(text) <= REAL_WIDTH:
                 break
     if "e" not in text and "." not in text and "inf" not in text:
         text += "."  # keep it a real for readers that look at the text
     return text.rjust(REAL_WIDTH)
+
+
+def _compact(text: str) -> str:
+    """Shorten an exponent form: ``1.5e-05`` -> ``1.5e-5``, ``1.25e+20`` -> ``1.25e20``."""
+    if "e" not in text:
+        return text
+    mant, exp = text.split("e")
+    if "." in mant:
+        mant = mant.rstrip("0").rstrip(".") if len(mant) > 2 else mant
+    return f"{mant}e{int(exp)}"
+
+
+def _leading_dot(text: str) -> str:
+    """``-1.2345e-10`` -> ``-.12345e-9``: one column less for the same digits."""
+    mant, exp = text.split("e")
+    sign = "-" if mant.startswith("-") else ""
+    digits = mant.lstrip("-").replace(".", "").rstrip("0") or "0"
+    return f"{sign}.{digits}e{int(exp) + 1}"
 
 
 def fmt_key(value: str, width: int = INT_WIDTH) -> str:
