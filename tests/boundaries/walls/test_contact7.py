@@ -213,18 +213,26 @@ def test_inactive_and_removed_particles_get_nothing():
 # --------------------------------------------------------------------------- search
 
 
-def brute_force(c, state, nodes):
+@numba.njit
+def _all_pairs(x, rows, active, segs, xn, gap):
+    out = np.zeros((rows.shape[0], segs.shape[0]), np.uint8)
     H = np.empty(4)
-    out = set()
-    for i, node in enumerate(c.sec_nodes):
-        row = nodes.particle_row[node]
-        if state.active[row] != 1:
+    for i in range(rows.shape[0]):
+        if active[rows[i]] != 1:
             continue
-        for s in range(c.segments.shape[0]):
-            d2, *_ = segment_closest(*state.x[row], c.segments[s], nodes.x, H)
-            if d2 < c.gap[s] ** 2:
-                out.add((i, s))
+        for s in range(segs.shape[0]):
+            d2, qx, qy, qz = segment_closest(x[rows[i], 0], x[rows[i], 1], x[rows[i], 2],
+                                             segs[s], xn, H)
+            if d2 < gap[s] ** 2:
+                out[i, s] = 1
     return out
+
+
+def brute_force(c, state, nodes):
+    """Every (secondary, segment) pair with d < gap, by testing all pairs."""
+    rows = nodes.particle_row[c.sec_nodes]
+    hit = _all_pairs(state.x, rows, state.active, c.segments, nodes.x, c.gap)
+    return {(int(i), int(s)) for i, s in zip(*np.nonzero(hit), strict=True)}
 
 
 def test_search_matches_brute_force():

@@ -450,10 +450,11 @@ def _scatter_reaction(cand, segs, pF, pH, pE, pOn, node_a, reaction):
     return energy, n
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def _gather_secondaries(sec_nodes, particle_row, active, x, v, mass, rows, live, xs, vs, ms):
-    """Particle row, activity, position, velocity and mass of every secondary."""
-    for i in prange(sec_nodes.shape[0]):
+    """Particle row, activity, position, velocity and mass of every secondary (serial: a
+    memory-bound copy, and no thread start for the small interfaces)."""
+    for i in range(sec_nodes.shape[0]):
         r = particle_row[sec_nodes[i]]
         rows[i] = r
         if r < 0:
@@ -480,10 +481,10 @@ def _max_displacement(x, x_ref, idx, live):
     return math.sqrt(best)
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def _add_forces(rows, live, Fsec, a):
     """a[rows[i]] += Fsec[i] for the live secondaries (rows are distinct)."""
-    for i in prange(rows.shape[0]):
+    for i in range(rows.shape[0]):
         if live[i] == 1:
             r = rows[i]
             for d in range(3):
