@@ -27,14 +27,14 @@ from ..state import GhostSet, ParticleState
 from . import ghosts as gh
 from .correction import correction_kernel
 from .density import density_kernel
-from .forces import forces_kernel, stab_tensor_kernel
+from .forces import forces_kernel, stab_tensor_kernel, switch_and_volume, volume
 from .materials import material_kernel
 from .neighbours import (
     build_candidates,
     cell_grid,
     cell_permutation,
-    count_true,
-    fill_true,
+    classify_pass,
+    compact,
     need_resort_kernel,
 )
 from .smoothing import smoothing_kernel
@@ -60,7 +60,7 @@ def _kinetic(v, mass, active):
     return s
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def _book_work(wfvis, pvis, active, dt12):
     for i in prange(wfvis.shape[0]):
         if active[i] == 1:
@@ -122,6 +122,7 @@ class CpuBackend:
         self._sorted = np.zeros(0, np.uint8)
         self._nbr_buf = np.zeros(0, np.int32)
         self._grstab = np.zeros((0, 6))
+        self._slot = np.zeros(0, np.int32)
         self._n = -1
         self._tables(state)
         self._alloc(state.n)
@@ -173,6 +174,9 @@ class CpuBackend:
         self._rstab = np.zeros((n, 6))
         self._sstab = np.zeros(n)
         self._hit = np.zeros(n, np.int64)
+        self._vol = np.zeros(n)
+        self._nbr_start = np.zeros(n + 1, np.int64)
+        self._sw = np.zeros(n)
         if self._sorted.shape[0] != n:
             self._sorted = np.zeros(n, np.uint8)
 
@@ -238,17 +242,17 @@ class CpuBackend:
         if g.n:
             gh.ghost_positions(state.x, g.owner, g.plane, p.origin, p.normal, g.x)
         nb = state.neighbours
-        count_true(nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner,
-                   self.lneigh, self._count, self._hred)
+        if self._slot.shape[0] < nb.cand.shape[0]:
+            self._slot = np.zeros(nb.cand.shape[0], np.int32)
+        args = (nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner)
+        classify_pass(*args, self.lneigh, self._slot, self._count, self._hred, self.dpnear)
         if np.any(self._hred < state.h):
             state.h[:] = self._hred
-            count_true(nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner,
-                       0, self._count, self._hred)
-        start = np.zeros(state.n + 1, np.int64)
+            classify_pass(*args, 0, self._slot, self._count, self._hred, self.dpnear)
+        start = self._nbr_start
         np.cumsum(self._count, out=start[1:])
         nbr = self._nbr_buf[:int(start[-1])]
-        fill_true(nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner,
-                  start, nbr, self.dpnear)
+        compact(self._slot, nb.cand_start, start, nbr)
         nb.nbr_start = start
         nb.nbr = nbr
 
@@ -266,8 +270,10 @@ class CpuBackend:
         """Kernel correction alpha, dalpha, B (sec. 2.6); ghosts get R dalpha, R B R."""
         g = self._g(state)
         nb = state.neighbours
-        correction_kernel(nb.nbr_start, nb.nbr, state.x, g.x, g.owner, state.h, state.rho,
-                          state.mass, state.active, state.part, self.order_tab, state.alpha,
+        self._alloc(state.n)
+        volume(state.mass, state.rho, state.active, self._vol)
+        correction_kernel(nb.nbr_start, nb.nbr, state.x, g.x, g.owner, state.h, self._vol,
+                          state.active, state.part, self.order_tab, state.alpha,
                           state.dalpha, state.B)
         if g.n:
             p = self.planes
@@ -278,9 +284,11 @@ class CpuBackend:
         """rho_old, velocity gradient, div v, |rot v|, mu_max and continuity rho (2.7)."""
         g = self._g(state)
         nb = state.neighbours
+        self._alloc(state.n)
         state.rho_old[:] = state.rho
+        volume(state.mass, state.rho_old, state.active, self._vol)
         density_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
-                       state.rho_old, state.mass, state.active, state.alpha, state.dalpha,
+                       state.rho_old, self._vol, state.active, state.alpha, state.dalpha,
                        state.B, float(dt1), state.grad_v, state.divv, state.rotv, state.mumax,
                        state.rho)
 
@@ -310,8 +318,10 @@ class CpuBackend:
                 p = self.planes
                 gh.ghost_stress(self._rstab, g.owner, g.plane, p.normal, p.tied, self._grstab)
         grstab = self._grstab if self._grstab.shape[0] == g.n else np.zeros((g.n, 6))
+        switch_and_volume(state.mass, state.rho, state.divv, state.rotv, state.active,
+                          self._vol, self._sw)
         forces_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
-                      state.rho, state.mass, state.c, state.divv, state.rotv, state.alpha,
+                      state.rho, state.mass, self._vol, self._sw, state.c, state.alpha,
                       state.dalpha, state.B, state.sig, g.dalpha, g.B, g.sig, state.part,
                       self.qa_tab, self.qb_tab, state.active, self.use_stab, self._rstab,
                       grstab, self._sstab, state.a, self.pvis)

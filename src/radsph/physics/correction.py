@@ -10,7 +10,7 @@ For every active ``i`` over its true neighbours ``j`` (ghosts included), with
   ``alpha = 0``, ``grad alpha = 0``.  A singular ``L`` (``|det L| < 1e-8``, an isolated
   particle) falls back to Order -1.  The accumulators are zeroed first (decisions.md,
   defect 3); the smoothing coefficients ``WACOMP(2:4)`` are not formed because Order 1
-  gives ``alpha = 0`` and so no smoothing.
+  gives ``alpha = 0`` and so no smoothing.  ``vol`` = m/rho is passed precomputed.
 
 The corrected gradient used everywhere is ``G_i = alpha_i g + W grad alpha_i + B_i g``
 (B = 0 for orders -1 and 0).  Units: alpha [-], grad alpha [L^-1], B [-].
@@ -26,8 +26,8 @@ from .kernel import kernel_self, kernel_w_dw
 DET_MIN = 1e-8
 
 
-@njit(parallel=True, cache=True)
-def correction_kernel(nbr_start, nbr, x, gx, gowner, h, rho, mass, active, part, order_tab,
+@njit(parallel=True, cache=True, error_model="numpy")
+def correction_kernel(nbr_start, nbr, x, gx, gowner, h, vol, active, part, order_tab,
                       alpha, dalpha, bmat):
     n = x.shape[0]
     for i in prange(n):
@@ -41,7 +41,7 @@ def correction_kernel(nbr_start, nbr, x, gx, gowner, h, rho, mass, active, part,
         alpha[i] = 1.0
         if order < 0:
             continue
-        s = mass[i] / rho[i] * kernel_self(h[i])
+        s = vol[i] * kernel_self(h[i])
         g0 = 0.0
         g1 = 0.0
         g2 = 0.0
@@ -68,7 +68,7 @@ def correction_kernel(nbr_start, nbr, x, gx, gowner, h, rho, mass, active, part,
                 d2 = x[i, 2] - gx[j - n, 2]
             r = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
             w, dw = kernel_w_dw(r, 0.5 * (h[i] + h[o]))
-            vj = mass[o] / rho[o]
+            vj = vol[o]
             if order == 0:
                 s += vj * w
                 g0 += vj * dw * d0

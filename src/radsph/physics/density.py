@@ -12,6 +12,8 @@ For every active ``i`` and true neighbour ``j`` (ghost ``j'``: mirrored x and v)
     |rot v| = |sum_j V_j (v_i - v_j) x G|                                  [1/T]
     mu_max = max(0, max_j -h_ij (v_i - v_j).(x_i - x_j)/(r^2 + 0.01 h_ij^2))   [L/T]
     rho_new = max(1e-20, rho_old (1 - div v DT1))                          [M L^-3]
+
+``vol_old`` = m/rho_old is passed precomputed.
 """
 
 from __future__ import annotations
@@ -22,8 +24,8 @@ from numba import njit, prange
 from .kernel import kernel_w_dw
 
 
-@njit(parallel=True, cache=True)
-def density_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho_old, mass, active,
+@njit(parallel=True, cache=True, error_model="numpy")
+def density_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho_old, vol_old, active,
                    alpha, dalpha, bmat, dt1, grad_v, divv, rotv, mumax, rho):
     n = x.shape[0]
     half = 0.5 * dt1
@@ -76,7 +78,7 @@ def density_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho_old, mass, activ
             c0 = al * g0 + w * da0 + b[0] * g0 + b[1] * g1 + b[2] * g2
             c1 = al * g1 + w * da1 + b[3] * g0 + b[4] * g1 + b[5] * g2
             c2 = al * g2 + w * da2 + b[6] * g0 + b[7] * g1 + b[8] * g2
-            vj = mass[o] / rho_old[o]
+            vj = vol_old[o]
             # l_ab = V_j u_a c_b
             l00 = vj * u0 * c0
             l01 = vj * u0 * c1

@@ -17,7 +17,8 @@ For every active ``i`` and true neighbour ``j`` (``g = grad_i W_ij``, ``h_ij = (
 
 ``qa``, ``qb`` are the means of the two particles' part values (equal within a part; the
 mean keeps the pair force antisymmetric across parts).  Output: forces [M L T^-2]
-(``state.a`` is overwritten, not divided by m).
+(``state.a`` is overwritten, not divided by m).  ``vol`` = m/rho and the switch ``sw`` = f
+are passed precomputed (``switch_and_volume``).
 """
 
 from __future__ import annotations
@@ -26,6 +27,27 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import kernel_w, kernel_w_dw
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def switch_and_volume(mass, rho, divv, rotv, active, vol, sw):
+    """``vol = m/rho`` and ``f = |div v|/(|div v| + |rot v|)`` (0 when both vanish)."""
+    for i in prange(mass.shape[0]):
+        if active[i] != 1:
+            vol[i] = 0.0
+            sw[i] = 0.0
+            continue
+        vol[i] = mass[i] / rho[i]
+        a = abs(divv[i])
+        den = a + rotv[i]
+        sw[i] = a / den if den > 0.0 else 0.0
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def volume(mass, rho, active, vol):
+    """``vol = m/rho`` on active rows (0 elsewhere)."""
+    for i in prange(mass.shape[0]):
+        vol[i] = mass[i] / rho[i] if active[i] == 1 else 0.0
 
 
 @njit(cache=True)
@@ -75,7 +97,7 @@ def _eig_sym3(s, vals, vecs):
         vals[k] = a[k, k]
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def stab_tensor_kernel(sig, active, part, xi_tab, dpnear, rstab, sstab):
     """Tensile-stability stress ``R_i`` (Voigt) and factor ``S_i`` (spstab.F)."""
     n = sig.shape[0]
@@ -105,8 +127,8 @@ def stab_tensor_kernel(sig, active, part, xi_tab, dpnear, rstab, sstab):
         sstab[i] = xi / (w1 * w1 * w1 * w1)
 
 
-@njit(parallel=True, cache=True)
-def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, c, divv, rotv,
+@njit(parallel=True, cache=True, error_model="numpy")
+def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c,
                   alpha, dalpha, bmat, sig, gdalpha, gb, gsig, part, qa_tab, qb_tab,
                   active, use_stab, rstab, grstab, sstab, force, pvis):
     n = x.shape[0]
@@ -121,15 +143,13 @@ def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, c, divv, r
         f1 = 0.0
         f2 = 0.0
         pw = 0.0
-        vi = mass[i] / rho[i]
+        vi = vol[i]
         si = sig[i]
         bi = bmat[i]
         ai = alpha[i]
         qai = qa_tab[part[i]]
         qbi = qb_tab[part[i]]
-        adiv = abs(divv[i])
-        den = adiv + rotv[i]
-        swi = adiv / den if den > 0.0 else 0.0
+        swi = sw[i]
         for p in range(nbr_start[i], nbr_start[i + 1]):
             j = nbr[p]
             if j < n:
@@ -170,7 +190,7 @@ def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, c, divv, r
             gj0 = -aj * g0 + w * da[0] - (bj[0] * g0 + bj[1] * g1 + bj[2] * g2)
             gj1 = -aj * g1 + w * da[1] - (bj[3] * g0 + bj[4] * g1 + bj[5] * g2)
             gj2 = -aj * g2 + w * da[2] - (bj[6] * g0 + bj[7] * g1 + bj[8] * g2)
-            vv = vi * mass[o] / rho[o]
+            vv = vi * vol[o]
             t0 = ((si[0] * gi0 + si[3] * gi1 + si[5] * gi2)
                   - (sj[0] * gj0 + sj[3] * gj1 + sj[5] * gj2))
             t1 = ((si[3] * gi0 + si[1] * gi1 + si[4] * gi2)
@@ -195,10 +215,7 @@ def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, c, divv, r
                                - (rj[5] * gj0 + rj[4] * gj1 + rj[2] * gj2))
             mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
             if mu < 0.0:
-                adj = abs(divv[o])
-                denj = adj + rotv[o]
-                swj = adj / denj if denj > 0.0 else 0.0
-                mu *= 0.5 * (swi + swj)
+                mu *= 0.5 * (swi + sw[o])
                 qa = 0.5 * (qai + qa_tab[part[o]])
                 qb = 0.5 * (qbi + qb_tab[part[o]])
                 cb = 0.5 * (c[i] + c[o])

@@ -135,7 +135,7 @@ def select_ghost_owners(x, h, active, planes: SymmetryPlanes, alpha: float):
 # --------------------------------------------------------------------------- per-cycle kernels
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def ghost_positions(x, owner, plane, origin, normal, gx):
     """``x'_g = x_o - 2 d_o n`` (every cycle)."""
     for g in prange(owner.shape[0]):
@@ -147,7 +147,7 @@ def ghost_positions(x, owner, plane, origin, normal, gx):
             gx[g, a] = x[o, a] - 2.0 * d * normal[k, a]
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def ghost_vectors(vec, owner, plane, normal, tied, flip_tied, gvec):
     """Mirror a vector field: ``R u`` (SLIDE, or TIED when ``flip_tied`` is False), ``-u``
     (TIED with ``flip_tied``).  Velocity and force: ``flip_tied=True``; grad alpha: False."""
@@ -165,7 +165,7 @@ def ghost_vectors(vec, owner, plane, normal, tied, flip_tied, gvec):
             gvec[g, 2] = r2
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def ghost_stress(sig, owner, plane, normal, tied, gsig):
     """Ghost stress: ``R sig R`` (SLIDE), ``sig`` (TIED)."""
     for g in prange(owner.shape[0]):
@@ -178,14 +178,14 @@ def ghost_stress(sig, owner, plane, normal, tied, gsig):
             mirror_sym_into(sig[o], normal[k], gsig[g])
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def ghost_matrices(bmat, owner, plane, normal, gb):
     """Ghost order-1 matrix ``R B R`` (decisions.md defect 6)."""
     for g in prange(owner.shape[0]):
         mirror_mat_into(bmat[owner[g]], normal[plane[g]], gb[g])
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def rebound(x, v, sig, h, active, origin, normal, tied, hit):
     """Reflect active particles behind a plane (``d < -1e-20 h``); ``hit[i]`` = reflections."""
     for i in prange(x.shape[0]):

@@ -24,34 +24,36 @@ from numba import njit
 INV_PI = 1.0 / math.pi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def kernel_w_dw(r, hij):
     """Return ``(W, W'/r)`` of the cubic spline for distance ``r`` and ``H = hij``."""
-    q = r / hij
-    h3 = hij * hij * hij
+    ih = 1.0 / hij
+    q = r * ih
+    c3 = ih * ih * ih * INV_PI
     if q <= 1.0:
-        w = (1.0 - 1.5 * q * q + 0.75 * q * q * q) * INV_PI / h3
-        dw = (-3.0 + 2.25 * q) * INV_PI / (h3 * hij * hij)
+        w = (1.0 - 1.5 * q * q + 0.75 * q * q * q) * c3
+        dw = (-3.0 + 2.25 * q) * c3 * ih * ih
     elif q <= 2.0:
         t = 2.0 - q
-        w = 0.25 * t * t * t * INV_PI / h3
-        dw = -0.75 * t * t * INV_PI / (h3 * hij * r)
+        w = 0.25 * t * t * t * c3
+        dw = -0.75 * t * t * c3 * ih / r
     else:
         w = 0.0
         dw = 0.0
     return w, dw
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def kernel_w(r, hij):
     """``W(r, H)`` only."""
-    q = r / hij
-    h3 = hij * hij * hij
+    ih = 1.0 / hij
+    q = r * ih
+    c3 = ih * ih * ih * INV_PI
     if q <= 1.0:
-        return (1.0 - 1.5 * q * q + 0.75 * q * q * q) * INV_PI / h3
+        return (1.0 - 1.5 * q * q + 0.75 * q * q * q) * c3
     if q <= 2.0:
         t = 2.0 - q
-        return 0.25 * t * t * t * INV_PI / h3
+        return 0.25 * t * t * t * c3
     return 0.0
 
 

@@ -29,7 +29,7 @@ from numba import njit, prange
 from .eos import poly_dpdmu, poly_implicit
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def material_kernel(active, part, mat_of_part, law, rho_ref, nu_visc, pmin, eos, shear,
                     yield_a, rho, rho_old, vol0, grad_v, dt1, sig, eint, c):
     n = rho.shape[0]

@@ -62,7 +62,7 @@ def _cell_coords(key, dims):
     return ix, t % dims[1], t // dims[1]
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
     for i in prange(n_act):
         ix, iy, iz = _cell_coords(keys[i], dims)
@@ -83,7 +83,7 @@ def _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
         count[i] = c
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, out):
     for i in prange(n_act):
         ix, iy, iz = _cell_coords(keys[i], dims)
@@ -124,7 +124,7 @@ def _prefix(count, start):
         start[i + 1] = start[i] + count[i]
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, start, out, count,
                 fill):
     """Count (fill=False) or store (fill=True) the ghost candidates of each active row."""
@@ -157,7 +157,7 @@ def _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, start
         count[i] = c
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def _copy_real(rstart, rcand, n_act, start, out):
     for i in prange(n_act):
         p = start[i]
@@ -203,71 +203,23 @@ def build_candidates(x, h, active, alpha, nneigh, ghost_of, gx, gowner, grid=Non
 # --------------------------------------------------------------------------- classification
 
 
-@njit(parallel=True, cache=True)
-def count_true(cand_start, cand, x, h, active, gx, gowner, lneigh, count, hred):
-    """True-neighbour count; ``hred[i]`` = h after the ``Lneigh`` reduction (or h)."""
+@njit(parallel=True, cache=True, error_model="numpy")
+def classify_pass(cand_start, cand, x, h, active, gx, gowner, lneigh, slot, count, hred,
+                  dpnear):
+    """True neighbours of each active row, written into its candidate slots
+    ``slot[cand_start[i]:cand_start[i] + count[i]]`` (ascending).  ``hred[i]`` = h after the
+    ``Lneigh`` reduction (or h); ``dpnear[i] = min_j r/h_ij`` (0 without neighbour)."""
     n = x.shape[0]
     for i in prange(n):
         count[i] = 0
         hred[i] = h[i]
-        if active[i] != 1:
-            continue
-        c = 0
-        for p in range(cand_start[i], cand_start[i + 1]):
-            j = cand[p]
-            if j < n:
-                o = j
-                dx0 = x[i, 0] - x[j, 0]
-                dx1 = x[i, 1] - x[j, 1]
-                dx2 = x[i, 2] - x[j, 2]
-            else:
-                o = gowner[j - n]
-                dx0 = x[i, 0] - gx[j - n, 0]
-                dx1 = x[i, 1] - gx[j - n, 1]
-                dx2 = x[i, 2] - gx[j - n, 2]
-            if active[o] != 1:
-                continue
-            s = h[i] + h[o]
-            if dx0 * dx0 + dx1 * dx1 + dx2 * dx2 < s * s:
-                c += 1
-        count[i] = c
-        if lneigh > 0 and c > lneigh:
-            rat = np.empty(c)
-            c = 0
-            for p in range(cand_start[i], cand_start[i + 1]):
-                j = cand[p]
-                if j < n:
-                    o = j
-                    dx0 = x[i, 0] - x[j, 0]
-                    dx1 = x[i, 1] - x[j, 1]
-                    dx2 = x[i, 2] - x[j, 2]
-                else:
-                    o = gowner[j - n]
-                    dx0 = x[i, 0] - gx[j - n, 0]
-                    dx1 = x[i, 1] - gx[j - n, 1]
-                    dx2 = x[i, 2] - gx[j - n, 2]
-                if active[o] != 1:
-                    continue
-                s = h[i] + h[o]
-                r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-                if r2 < s * s:
-                    rat[c] = np.sqrt(r2) / s
-                    c += 1
-            rat.sort()
-            hred[i] = h[i] * rat[lneigh - 1]
-
-
-@njit(parallel=True, cache=True)
-def fill_true(cand_start, cand, x, h, active, gx, gowner, nbr_start, nbr, dpnear):
-    """Store the true neighbours (ascending); ``dpnear[i] = min_j r/h_ij`` (0 if none)."""
-    n = x.shape[0]
-    for i in prange(n):
         dpnear[i] = 0.0
         if active[i] != 1:
             continue
-        p_out = nbr_start[i]
+        c = 0
         best = 1e300
-        for p in range(cand_start[i], cand_start[i + 1]):
+        p0 = cand_start[i]
+        for p in range(p0, cand_start[i + 1]):
             j = cand[p]
             if j < n:
                 o = j
@@ -284,13 +236,41 @@ def fill_true(cand_start, cand, x, h, active, gx, gowner, nbr_start, nbr, dpnear
             s = h[i] + h[o]
             r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
             if r2 < s * s:
-                nbr[p_out] = j
-                p_out += 1
-                q = 2.0 * np.sqrt(r2) / s
+                slot[p0 + c] = j
+                c += 1
+                q = r2 / (s * s)
                 if q < best:
                     best = q
-        if p_out > nbr_start[i]:
-            dpnear[i] = best
+        count[i] = c
+        if c > 0:
+            dpnear[i] = 2.0 * np.sqrt(best)
+        if lneigh > 0 and c > lneigh:
+            rat = np.empty(c)
+            for k in range(c):
+                j = slot[p0 + k]
+                if j < n:
+                    o = j
+                    dx0 = x[i, 0] - x[j, 0]
+                    dx1 = x[i, 1] - x[j, 1]
+                    dx2 = x[i, 2] - x[j, 2]
+                else:
+                    o = gowner[j - n]
+                    dx0 = x[i, 0] - gx[j - n, 0]
+                    dx1 = x[i, 1] - gx[j - n, 1]
+                    dx2 = x[i, 2] - gx[j - n, 2]
+                rat[k] = np.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2) / (h[i] + h[o])
+            rat.sort()
+            hred[i] = h[i] * rat[lneigh - 1]
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def compact(slot, cand_start, nbr_start, nbr):
+    """Copy each row's true neighbours from its candidate slots into the CSR ``nbr``."""
+    for i in prange(nbr_start.shape[0] - 1):
+        p0 = cand_start[i]
+        q0 = nbr_start[i]
+        for k in range(nbr_start[i + 1] - q0):
+            nbr[q0 + k] = slot[p0 + k]
 
 
 @njit(cache=True)

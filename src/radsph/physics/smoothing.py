@@ -18,7 +18,7 @@ from numba import njit, prange
 from .kernel import kernel_w
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def smoothing_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, alpha, active, part,
                      order_tab, acs_tab, f_in, gf, dt12, force):
     n = x.shape[0]

@@ -11,7 +11,7 @@ from __future__ import annotations
 from numba import njit, prange
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def h_update_kernel(active, part, h_dil, h_1d, hmin, hmax, h0, divv, dt1, h, flag):
     n = h.shape[0]
     for i in prange(n):

@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit, prange
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def dt_kernel(active, part, mat_of_part, nu_visc, qa_tab, qb_tab, dtfac, h, c, mumax, dt):
     n = h.shape[0]
     for i in prange(n):

@@ -1,0 +1,99 @@
+"""/SPHBCS ghost particles (radioss_walls_outputs.md 1.4-1.6)."""
+
+import numpy as np
+import pytest
+from util import lattice, make_state
+
+from radsph.physics.backend import CpuBackend
+from radsph.physics.ghosts import SymmetryPlanes
+
+
+def _plane(tied=False, ilev=1, z0=0.0):
+    return SymmetryPlanes(origin=[[0, 0, z0]], normal=[[0, 0, 1]], tied=[tied], ilev=[ilev])
+
+
+@pytest.mark.parametrize("tied", [False, True])
+def test_particle_near_plane_sees_its_mirrored_ghost(tied):
+    x = np.array([[0.3, 0.2, 0.04], [0.3, 0.2, 0.5]])
+    st = make_state(x, 0.1, dx=0.1)
+    st.v[:2] = [[1.0, 2.0, -3.0], [0.5, 0.5, 0.5]]
+    be = CpuBackend(st, None, _plane(tied))
+    be.resort(st)
+    be.classify(st)
+    be.update_ghosts(st)
+    g = st.ghosts
+    assert g.n == 1                               # only the particle near the plane
+    i = int(g.owner[0])
+    assert np.allclose(st.x[i], [0.3, 0.2, 0.04])
+    assert np.allclose(g.x[0], [0.3, 0.2, -0.04])
+    expect_v = [-1.0, -2.0, 3.0] if tied else [1.0, 2.0, 3.0]
+    assert np.array_equal(g.v[0], expect_v)
+    nb = st.neighbours
+    assert st.n + 0 in nb.nbr[nb.nbr_start[i]:nb.nbr_start[i + 1]]
+    st.sig[i] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+    be.mirror_ghost_stress(st)
+    expect_s = [1, 2, 3, 4, 5, 6] if tied else [1, 2, 3, 4, -5, -6]
+    assert np.array_equal(g.sig[0], expect_s)
+
+
+def _lattice_pair(order, nu=0.0):
+    """A disordered cloud symmetric about z = 0 and its upper half with a SLIDE plane."""
+    dx = 0.1
+    top = lattice(6, 6, 4, dx)
+    top += np.random.default_rng(11).uniform(-0.2 * dx, 0.2 * dx, top.shape)
+    full = np.concatenate([top, top * [1.0, 1.0, -1.0]])
+    ids = np.arange(1, full.shape[0] + 1)
+    upper = ids <= top.shape[0]
+    out = []
+    for x, idx, planes in ((full, ids, None), (full[upper], ids[upper], _plane())):
+        st = make_state(x, 1.3 * dx, dx=dx, order=order, qa=2.0, qb=1.0, nu=nu,
+                        eos=(0.0, 2.2e6, 0, 0, 0, 0, 0, 0, 0))
+        st.node_id[:] = idx
+        X, Y, Z = x.T
+        # v_x, v_y even in z, v_z odd: the field a SLIDE plane reproduces
+        st.v[:] = np.stack([0.3 * X + 0.5 * Z**2, -0.2 * Y + 0.1 * X * Z**2,
+                            -0.7 * Z + 2.0 * Z**3 + 0.3 * X * Z], axis=1)
+        st.c[:] = 40.0
+        be = CpuBackend(st, None, planes)
+        be.resort(st)
+        be.classify(st)
+        be.update_ghosts(st)
+        be.correction(st)
+        be.density(st, 1e-4)
+        be.material(st, 1e-4)
+        be.mirror_ghost_stress(st)
+        be.forces(st)
+        out.append(st)
+    return out
+
+
+@pytest.mark.parametrize("order", [-1, 0, 1])
+def test_cut_lattice_with_ghosts_equals_full_lattice(order):
+    full, half = _lattice_pair(order, nu=1e-2)
+    assert half.ghosts.n > 0
+    row = {int(k): i for i, k in enumerate(full.node_id)}
+    fr = np.array([row[int(k)] for k in half.node_id])
+    for name in ("alpha", "dalpha", "B", "divv", "rho", "grad_v", "rotv", "mumax", "sig", "a"):
+        a = getattr(half, name)
+        b = getattr(full, name)[fr]
+        scale = max(np.abs(b).max(), 1e-300)
+        assert np.max(np.abs(a - b)) <= 1e-11 * scale, name
+    # the layer next to the plane does see a density rate (the test is not trivial)
+    assert np.abs(half.divv).max() > 0.1
+
+
+@pytest.mark.parametrize("ilev", [0, 1])
+def test_crossed_particle_rebounds(ilev):
+    x = np.array([[0.3, 0.2, 0.3], [0.3, 0.2, 0.5]])
+    st = make_state(x, 0.1, dx=0.1)
+    be = CpuBackend(st, None, _plane(ilev=ilev))
+    be.resort(st)
+    be.classify(st)
+    i = int(np.flatnonzero(np.isclose(st.x[:, 2], 0.3))[0])
+    st.x[i, 2] = -0.01
+    st.v[i] = [1.0, 0.0, -2.0]
+    st.sig[i] = [0, 0, 0, 0, 0, 7.0]
+    be.need_resort(st)
+    assert st.x[i, 2] == pytest.approx(0.01)
+    assert np.array_equal(st.v[i], [1.0, 0.0, 2.0])
+    assert st.sig[i, 5] == -7.0
