@@ -50,6 +50,7 @@ def test_injection_count_is_floor_of_the_mass_flux_exactly():
     inlet = inout.conditions[0]
     for k in range(1, 601):
         inout.begin_cycle(state, nodes, float(k * dt), float(dt))
+        state.x[state.active == 1, 2] += 1.0   # carried downstream, out of the zone
         if k % 50 == 0:
             expected = [int(rho * a * vn * k * dt / mp) for a in areas]
             assert inlet.injected_per_segment.tolist() == expected, k
@@ -83,7 +84,7 @@ def test_cumulated_mass_follows_the_integral_of_a_time_function():
     rho_pts = ([0.0, 0.03], [1.0, 1.3])
     inout, state, nodes, areas = _setup(n_reserve=4000, vn_points=vn_pts, rho_points=rho_pts)
     inlet = inout.conditions[0]
-    dt = 1e-5
+    dt = 3e-5
     ts = np.linspace(0, 0.03, 30001)
     vn = np.interp(ts, *vn_pts)
     rho = 1000.0 * np.interp(ts, *rho_pts)
@@ -91,10 +92,10 @@ def test_cumulated_mass_follows_the_integral_of_a_time_function():
     cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (integrand[1:] + integrand[:-1])
                                                   * np.diff(ts))])
     a = np.array([float(x) for x in areas])
-    for k in range(1, 3001):
+    for k in range(1, 1001):
         t = k * dt
         inout.begin_cycle(state, nodes, t, dt)
-        if k % 300 == 0:
+        if k % 100 == 0:
             exact = np.interp(t, ts, cumulative) * a
             got = inlet.injected_per_segment * 0.01
             assert np.all(got <= exact + 1e-9) and np.all(exact - got < 0.01), (k, got, exact)

@@ -231,45 +231,70 @@ def segment_signed_distance(p, v, is_tri):
     return best if side >= 0.0 else -best
 
 
+@njit(cache=True)
+def _distance_to_surface(p, verts, is_tri, seg_lo, seg_hi):
+    """Signed distance of p to the surface and the (summed) normal of its nearest segments.
+
+    A segment whose box is farther than the best distance so far is skipped.
+    """
+    best = FAR
+    nacc = np.zeros(3)
+    for j in range(verts.shape[0]):
+        gap2 = 0.0
+        for c in range(3):
+            g = max(seg_lo[j, c] - p[c], p[c] - seg_hi[j, c], 0.0)
+            gap2 += g * g
+        ab = abs(best)
+        if gap2 > ab * ab * (1.0 + 2.1e-3):
+            continue
+        d = segment_signed_distance(p, verts[j], is_tri[j])
+        ad = abs(d)
+        if ad < ab * (1.0 - 1e-3):
+            best = d
+            nacc = segment_normal(verts[j])
+        elif ad <= ab * (1.0 + 1e-3):
+            nacc = nacc + segment_normal(verts[j])
+            if ad < ab:
+                best = d
+    nn = math.sqrt(nacc @ nacc)
+    if nn > 0.0:
+        nacc = nacc / nn
+    return best, nacc
+
+
 @njit(parallel=True, cache=True)
+def _signed_distances_parallel(pts, verts, is_tri, seg_lo, seg_hi):
+    k = pts.shape[0]
+    d_out = np.full(k, FAR)
+    n_out = np.zeros((k, 3))
+    for i in prange(k):
+        d_out[i], n_out[i] = _distance_to_surface(pts[i], verts, is_tri, seg_lo, seg_hi)
+    return d_out, n_out
+
+
+@njit(cache=True)
+def _signed_distances_serial(pts, verts, is_tri, seg_lo, seg_hi):
+    k = pts.shape[0]
+    d_out = np.full(k, FAR)
+    n_out = np.zeros((k, 3))
+    for i in range(k):
+        d_out[i], n_out[i] = _distance_to_surface(pts[i], verts, is_tri, seg_lo, seg_hi)
+    return d_out, n_out
+
+
+PARALLEL_MIN = 512  # below this many points a serial loop beats the thread start-up
+
+
 def signed_distances(pts, verts, is_tri, seg_lo, seg_hi):
     """Signed distance of each point to the surface and the normal of its nearest segment.
 
     pts (k, 3); verts (nseg, 4, 3); seg_lo/seg_hi (nseg, 3) segment bounding boxes.
-    Returns d (k,) and unit normals (k, 3); a segment whose box is farther than the best
-    distance so far is skipped (it cannot be nearer).
+    Returns d (k,) and unit normals (k, 3).  One writer per point: the result does not
+    depend on the thread count.
     """
-    k = pts.shape[0]
-    nseg = verts.shape[0]
-    d_out = np.full(k, FAR)
-    n_out = np.zeros((k, 3))
-    for i in prange(k):
-        p = pts[i]
-        best = FAR
-        nacc = np.zeros(3)
-        for j in range(nseg):
-            gap2 = 0.0
-            for c in range(3):
-                g = max(seg_lo[j, c] - p[c], p[c] - seg_hi[j, c], 0.0)
-                gap2 += g * g
-            ab = abs(best)
-            if gap2 > ab * ab * (1.0 + 2.1e-3):
-                continue
-            d = segment_signed_distance(p, verts[j], is_tri[j])
-            ad = abs(d)
-            if ad < ab * (1.0 - 1e-3):
-                best = d
-                nacc = segment_normal(verts[j])
-            elif ad <= ab * (1.0 + 1e-3):
-                nacc = nacc + segment_normal(verts[j])
-                if ad < ab:
-                    best = d
-        nn = math.sqrt(nacc @ nacc)
-        if nn > 0.0:
-            nacc = nacc / nn
-        d_out[i] = best
-        n_out[i] = nacc
-    return d_out, n_out
+    if pts.shape[0] >= PARALLEL_MIN:
+        return _signed_distances_parallel(pts, verts, is_tri, seg_lo, seg_hi)
+    return _signed_distances_serial(pts, verts, is_tri, seg_lo, seg_hi)
 
 
 def boxes(verts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,41 @@
+"""Up-front warnings (reserve too small, uneven inlet segments) and the listing."""
+
+import numpy as np
+from inout_builders import function, grid_surface, inlet_spec, make_model, make_nodes, make_state
+
+from radsph.boundaries.inout import InOutSet
+from radsph.boundaries.inout.preflight import needed_particles
+
+
+def _set(n_reserve, dx=0.1, tstop=0.5, stretch=1.0):
+    xyz, segs = grid_surface(2, 2, dx)
+    xyz[:, 0] *= np.array([1.0, 1.0, stretch]).repeat(3)  # last column of nodes moved
+    spec = inlet_spec(9, segs, Dist=0.25, rho=1000.0, vn_fct=1)
+    model = make_model([spec], xyz, [function(1, [0.0, 0.25, 0.5], [0.0, 2.0, 2.0])],
+                       tstop=tstop)
+    # mp = rho dx^3: segments of area dx^2 match the lattice spacing
+    state = make_state(np.zeros((0, 3)), n_reserve, mp=1000.0 * dx ** 3, h=0.11)
+    return InOutSet(model, state, make_nodes(xyz))
+
+
+def test_reserve_estimate_and_warning():
+    inout = _set(10)
+    inlet = inout.conditions[0]
+    # integral of rho |Vn| = 1000 * (0.25 + 0.5) = 750 per unit area; A = 0.01, mp = 1
+    assert needed_particles(inlet, 0.5) == 4 * 7
+    assert any("needs about 28 reserve particles" in w for w in inout.warnings)
+    assert not any("area" in w for w in inout.warnings)
+    assert _set(40).warnings == []
+
+
+def test_uneven_inlet_segments_are_reported():
+    inout = _set(1000, stretch=1.5)
+    text = "\n".join(inout.warnings)
+    assert "2 of 4 inlet segments" in text
+
+
+def test_listing_describes_every_condition():
+    lines = _set(40).listing_lines()
+    text = "\n".join(lines)
+    assert "/SPH/INOUT/9" in text and "INLET" in text and "part 1" in text
+    assert "segments 4" in text and "area 0.04" in text and "Dist 0.25" in text
