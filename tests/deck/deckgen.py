@@ -29,6 +29,12 @@ def node_lines(nodes) -> list[str]:
     return [card(i10(n), r20(x), r20(y), r20(z)) for n, x, y, z in nodes]
 
 
+def begin_lines(runname: str, units, work=None, invers: int = 2026) -> list[str]:
+    """``#RADIOSS STARTER`` and ``/BEGIN`` with input units and work units (3x20 each)."""
+    return ["#RADIOSS STARTER", "/BEGIN", runname, i10(invers),
+            card(*(f"{u:>20}" for u in units)), card(*(f"{u:>20}" for u in work or units))]
+
+
 def channel(length_scale: float = 1.0, time_scale: float = 1.0, units=("kg", "m", "s"),
             work=None) -> str:
     """The channel starter deck: water box 6x4x4 (spacing 0.01 m), inlet, outlet, section.
@@ -38,9 +44,8 @@ def channel(length_scale: float = 1.0, time_scale: float = 1.0, units=("kg", "m"
     L, T = length_scale, time_scale
     rho = 1000.0 / L**3
     c = 20.0 * L / T
-    out = ["#RADIOSS STARTER", "/BEGIN", "channel", i10(2026),
-           card(*(f"{u:>20}" for u in units)), card(*(f"{u:>20}" for u in work or units)),
-           "/TITLE", "Small water channel with inlet, outlet and control section"]
+    out = begin_lines("channel", units, work) + [
+        "/TITLE", "Small water channel with inlet, outlet and control section"]
     nodes = []
     nid = 1
     for i in range(6):

@@ -5,9 +5,9 @@ from __future__ import annotations
 import os
 
 try:
-    from .deckgen import card, i10, r20, s10
+    from .deckgen import begin_lines, card, i10, r20, s10
 except ImportError:  # run as a script
-    from deckgen import card, i10, r20, s10
+    from deckgen import begin_lines, card, i10, r20, s10
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -21,9 +21,7 @@ def ints(*v):
 
 
 def starter(units_in=("kg", "m", "s"), units_work=("kg", "m", "s")) -> str:
-    L = ["#RADIOSS STARTER", "/BEGIN", "allkw", i10(2026),
-         card(*(f"{u:>20}" for u in units_in)), card(*(f"{u:>20}" for u in units_work)),
-         "/TITLE", "Every supported keyword"]
+    L = begin_lines("allkw", units_in, units_work) + ["/TITLE", "Every supported keyword"]
     nodes = []
     nid = 1
     for i in range(6):

@@ -83,6 +83,19 @@ class Builder:
         """Check a reference once every keyword has been read."""
         self.deferred.append((family, uid, where, keyword, name, zero_ok))
 
+    def refs(self, keyword: str, card, *specs) -> None:
+        """Deferred reference checks of one card: (family, ID, col1, col2, field[, zero_ok])."""
+        for family, uid, c1, c2, name, *zero_ok in specs:
+            self.later(family, uid, card.where(c1, c2), keyword, name, *zero_ok)
+
+    def keep(self, family: str, uid: int, block: Block, name: str, store, obj) -> None:
+        """Register ``uid`` and store ``obj`` (list: append, dict: by ID) unless duplicated."""
+        if self.register(family, uid, block.where(), block.keyword, name):
+            if isinstance(store, list):
+                store.append(obj)
+            else:
+                store[uid] = obj
+
     def run_deferred(self) -> None:
         for family, uid, where, keyword, name, zero_ok in self.deferred:
             if family == "skew" and uid and self.exists("frame", uid):

@@ -29,5 +29,4 @@ def read_funct(block: Block, b: Builder) -> None:
                       c.text(1, 20), f"a value > {xs[k - 1]:g} (previous point)")
             break
     fn = Function(uid, block.title(), np.array(xs, float), np.array(ys, float), block.where())
-    if b.register("function", uid, block.where(), block.keyword, "fct_ID"):
-        b.model.functions[uid] = fn
+    b.keep("function", uid, block, "fct_ID", b.model.functions, fn)

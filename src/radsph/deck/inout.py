@@ -90,9 +90,8 @@ def read_inout(block: Block, b: Builder) -> None:
     if ityp in (1, 2, 3) and io.Dist <= 0:
         ctx.error(c1.where(31, 50), kw, "zone distance must be positive", "Dist",
                   c1.text(31, 50), "Dist > 0")
-    if b.register("inlet/outlet", uid, block.where(), kw, "inout_ID"):
-        b.model.inouts[uid] = io
-        b.inout_card1[uid] = c1
+    b.keep("inlet/outlet", uid, block, "inout_ID", b.model.inouts, io)
+    b.inout_card1.setdefault(uid, c1)
 
 
 def resolve_inout(b: Builder) -> None:

@@ -30,12 +30,12 @@ def read_grav(block: Block, b: Builder) -> None:
              c.int(31, 40, "sensor_ID"), c.int(41, 50, "grnod_ID"),
              _scale(c, 61, 80, "Ascale_x", TIME, ctx), _scale(c, 81, 100, "Fscale_Y", ACCEL, ctx),
              block.where())
-    b.later("function", g.funct_IDT, c.where(1, 10), kw, "funct_IDT")
-    b.later("skew", g.skew_ID, c.where(21, 30), kw, "skew_ID")
-    b.later("node group", g.grnod_ID, c.where(41, 50), kw, "grnod_ID")
-    b.later("sensor", g.sensor_ID, c.where(31, 40), kw, "sensor_ID")
-    if b.register("GRAV", uid, block.where(), kw, "grav_ID"):
-        b.model.gravs.append(g)
+    b.refs(kw, c,
+           ("function", g.funct_IDT, 1, 10, "funct_IDT"),
+           ("skew", g.skew_ID, 21, 30, "skew_ID"),
+           ("node group", g.grnod_ID, 41, 50, "grnod_ID"),
+           ("sensor", g.sensor_ID, 31, 40, "sensor_ID"))
+    b.keep("GRAV", uid, block, "grav_ID", b.model.gravs, g)
 
 
 def read_inivel(block: Block, b: Builder) -> None:
@@ -51,11 +51,11 @@ def read_inivel(block: Block, b: Builder) -> None:
     if v.grnod_ID == 0:
         ctx.error(c.where(61, 70), kw, "no node group defined", "grnod_ID", "0",
                   "the ID of a /GRNOD")
-    b.later("node group", v.grnod_ID, c.where(61, 70), kw, "grnod_ID")
-    b.later("skew", v.skew_ID, c.where(71, 80), kw, "skew_ID")
+    b.refs(kw, c,
+           ("node group", v.grnod_ID, 61, 70, "grnod_ID"),
+           ("skew", v.skew_ID, 71, 80, "skew_ID"))
     b.later("sensor", v.sens_ID, c3.where(21, 30), kw, "sens_ID")
-    if b.register("INIVEL", uid, block.where(), kw, "inivel_ID"):
-        b.model.inivels.append(v)
+    b.keep("INIVEL", uid, block, "inivel_ID", b.model.inivels, v)
 
 
 def global_inivel(b: Builder) -> None:
@@ -87,10 +87,10 @@ def read_impvel(block: Block, b: Builder) -> None:
     if v.skew_ID and v.frame_ID:
         ctx.error(c.where(21, 60), kw, "give a skew or a frame, not both", "skew_ID/frame_ID",
                   f"{v.skew_ID}/{v.frame_ID}", "one of them 0")
-    b.later("function", v.funct_IDT, c.where(1, 10), kw, "funct_IDT", False)
-    b.later("skew", v.skew_ID, c.where(21, 30), kw, "skew_ID")
-    b.later("frame", v.frame_ID, c.where(51, 60), kw, "frame_ID")
-    b.later("node group", v.grnod_ID, c.where(41, 50), kw, "grnod_ID", False)
-    b.later("sensor", v.sensor_ID, c.where(31, 40), kw, "sensor_ID")
-    if b.register("IMPVEL", uid, block.where(), kw, "impvel_ID"):
-        b.model.impvels.append(v)
+    b.refs(kw, c,
+           ("function", v.funct_IDT, 1, 10, "funct_IDT", False),
+           ("skew", v.skew_ID, 21, 30, "skew_ID"),
+           ("frame", v.frame_ID, 51, 60, "frame_ID"),
+           ("node group", v.grnod_ID, 41, 50, "grnod_ID", False),
+           ("sensor", v.sensor_ID, 31, 40, "sensor_ID"))
+    b.keep("IMPVEL", uid, block, "impvel_ID", b.model.impvels, v)

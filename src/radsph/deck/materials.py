@@ -73,8 +73,7 @@ def read_material(block: Block, b: Builder) -> None:
         c3 = block.card(2, ctx)
         ctx.error(c3.where(21, 40), block.keyword, "invalid Poisson's ratio", "nu",
                   c3.text(21, 40), "-1 < nu < 0.5")
-    if b.register("material", uid, block.where(), block.keyword, "mat_ID"):
-        b.model.materials[uid] = mat
+    b.keep("material", uid, block, "mat_ID", b.model.materials, mat)
 
 
 def read_eos_polynomial(block: Block, b: Builder) -> None:

@@ -14,9 +14,8 @@ def read_part(block: Block, b: Builder) -> None:
     c = block.card(1, b.ctx)
     part = Part(uid, block.title(), c.int(1, 10, "prop_ID"), c.int(11, 20, "mat_ID"),
                 c.int(21, 30, "subset_ID"), c.real(31, 50, "Thick", LENGTH), block.where())
-    if b.register("part", uid, block.where(), block.keyword, "part_ID"):
-        b.model.parts[uid] = part
-        b.part_cards[uid] = c
+    b.keep("part", uid, block, "part_ID", b.model.parts, part)
+    b.part_cards.setdefault(uid, c)
     b.later("property", part.prop_id, c.where(1, 10), block.keyword, "prop_ID", False)
     b.later("material", part.mat_id, c.where(11, 20), block.keyword, "mat_ID", False)
 
@@ -57,8 +56,7 @@ def read_prop_sph(block: Block, b: Builder) -> None:
     prop = PropSPH(uid, block.title(), mp, qa or 2.0, qb or 1.0, alpha_cs, skew_ID, h_1D,
                    order, h, xi, hmin, hmax, hcst, block.where())
     b.later("skew", skew_ID, c2.where(81, 90), block.keyword, "skew_ID")
-    if b.register("property", uid, block.where(), block.keyword, "prop_ID"):
-        b.model.props_sph[uid] = prop
+    b.keep("property", uid, block, "prop_ID", b.model.props_sph, prop)
 
 
 def read_prop_shell(block: Block, b: Builder) -> None:
@@ -76,5 +74,4 @@ def read_prop_shell(block: Block, b: Builder) -> None:
         N=c4.int(1, 10, "N"), Thick=c4.real(21, 40, "Thick", LENGTH),
         Ashear=c4.real(41, 60, "Ashear"), Ithick=c4.int(71, 80, "Ithick"),
         Iplas=c4.int(81, 90, "Iplas"), Ipos=c4.int(91, 100, "Ipos"), where=block.where())
-    if b.register("property", uid, block.where(), block.keyword, "prop_ID"):
-        b.model.props_shell[uid] = prop
+    b.keep("property", uid, block, "prop_ID", b.model.props_shell, prop)

@@ -110,5 +110,4 @@ def read_surf(block: Block, b: Builder) -> None:
                     segs.append(reversed_segment(row) if v < 0 else row)
     surf = Surface(uid, kind, block.title(), np.array(segs, np.int64).reshape(-1, 4),
                    block.where())
-    if b.register("surface", uid, block.where(), block.keyword, "surf_ID"):
-        b.model.surfaces[uid] = surf
+    b.keep("surface", uid, block, "surf_ID", b.model.surfaces, surf)

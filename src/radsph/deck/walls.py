@@ -28,10 +28,10 @@ def read_sphbcs(block: Block, b: Builder) -> None:
                  c.int(21, 30, "grnod_ID"), c.int(41, 50, "Ilev"), where=block.where())
     if obj.Ilev not in (0, 1):
         ctx.error(c.where(41, 50), kw, "invalid Ilev", "Ilev", str(obj.Ilev), "0 or 1")
-    b.later("frame", obj.frame_ID, c.where(11, 20), kw, "frame_ID")
-    b.later("node group", obj.grnod_ID, c.where(21, 30), kw, "grnod_ID")
-    if b.register("SPHBCS", uid, block.where(), kw, "sphbcs_ID"):
-        b.model.sphbcs.append(obj)
+    b.refs(kw, c,
+           ("frame", obj.frame_ID, 11, 20, "frame_ID"),
+           ("node group", obj.grnod_ID, 21, 30, "grnod_ID"))
+    b.keep("SPHBCS", uid, block, "sphbcs_ID", b.model.sphbcs, obj)
 
 
 def resolve_sphbcs(b: Builder) -> None:
@@ -58,10 +58,10 @@ def read_bcs(block: Block, b: Builder) -> None:
         codes.append(int(t))
     obj = BCS(uid, block.title(), *codes, c.int(11, 20, "skew_ID"), c.int(21, 30, "grnod_ID"),
               block.where())
-    b.later("skew", obj.skew_ID, c.where(11, 20), kw, "skew_ID")
-    b.later("node group", obj.grnod_ID, c.where(21, 30), kw, "grnod_ID", False)
-    if b.register("BCS", uid, block.where(), kw, "bcs_ID"):
-        b.model.bcs.append(obj)
+    b.refs(kw, c,
+           ("skew", obj.skew_ID, 11, 20, "skew_ID"),
+           ("node group", obj.grnod_ID, 21, 30, "grnod_ID", False))
+    b.keep("BCS", uid, block, "bcs_ID", b.model.bcs, obj)
 
 
 def read_rwall(block: Block, b: Builder) -> None:
@@ -92,11 +92,11 @@ def read_rwall(block: Block, b: Builder) -> None:
     M1 = np.array(c5.reals(3, ["XM1", "YM1", "ZM1"], LENGTH))
     w = RWallPlane(uid, block.title(), node_ID, slide, g1, g2, iform, d, fric, diameter, ffac,
                    ifq, M, M1, mass, v0, where=block.where())
-    b.later("node group", g1, c2.where(21, 30), kw, "grnd_ID1")
-    b.later("node group", g2, c2.where(31, 40), kw, "grnd_ID2")
-    b.rwall_cards[uid] = (c2, c5)
-    if b.register("RWALL", uid, block.where(), kw, "rwall_ID"):
-        b.model.rwalls.append(w)
+    b.refs(kw, c2,
+           ("node group", g1, 21, 30, "grnd_ID1"),
+           ("node group", g2, 31, 40, "grnd_ID2"))
+    b.rwall_cards.setdefault(uid, (c2, c5))
+    b.keep("RWALL", uid, block, "rwall_ID", b.model.rwalls, w)
 
 
 def resolve_rwall(b: Builder) -> None:
@@ -143,13 +143,13 @@ def read_rbody(block: Block, b: Builder) -> None:
     r.Jxx, r.Jyy, r.Jzz = c3.reals(3, ["Jxx", "Jyy", "Jzz"], INERTIA)
     r.Jxy, r.Jyz, r.Jxz = c4.reals(3, ["Jxy", "Jyz", "Jxz"], INERTIA)
     r.Ioptoff, r.Ifail = c5.int(1, 10, "Ioptoff"), c5.int(11, 20, "Ifail")
-    b.later("node", r.node_ID, c2.where(1, 10), kw, "node_ID", False)
-    b.later("skew", r.Skew_ID, c2.where(21, 30), kw, "Skew_ID")
-    b.later("node group", r.grnd_ID, c2.where(61, 70), kw, "grnd_ID", False)
-    b.later("surface", r.surf_ID, c2.where(91, 100), kw, "surf_ID")
-    b.later("sensor", r.sens_ID, c2.where(11, 20), kw, "sens_ID")
-    if b.register("RBODY", uid, block.where(), kw, "rbody_ID"):
-        b.model.rbodies.append(r)
+    b.refs(kw, c2,
+           ("node", r.node_ID, 1, 10, "node_ID", False),
+           ("skew", r.Skew_ID, 21, 30, "Skew_ID"),
+           ("node group", r.grnd_ID, 61, 70, "grnd_ID", False),
+           ("surface", r.surf_ID, 91, 100, "surf_ID"),
+           ("sensor", r.sens_ID, 11, 20, "sens_ID"))
+    b.keep("RBODY", uid, block, "rbody_ID", b.model.rbodies, r)
 
 
 def read_inter7(block: Block, b: Builder) -> None:
@@ -213,7 +213,7 @@ def read_inter7(block: Block, b: Builder) -> None:
     it.Bumult = it.Bumult or 0.2
     b.later("node group", it.grnd_IDs, c[0].where(1, 10), kw, "grnd_IDs", False)
     b.later("surface", it.surf_IDm, c[0].where(11, 20), kw, "surf_IDm", False)
-    b.later("function", it.fct_IDF, c7.where(61, 70), kw, "fct_IDF")
-    b.later("sensor", it.sens_ID, c7.where(51, 60), kw, "sens_ID")
-    if b.register("interface", uid, block.where(), kw, "inter_ID"):
-        b.model.inter7.append(it)
+    b.refs(kw, c7,
+           ("function", it.fct_IDF, 61, 70, "fct_IDF"),
+           ("sensor", it.sens_ID, 51, 60, "sens_ID"))
+    b.keep("interface", uid, block, "inter_ID", b.model.inter7, it)
