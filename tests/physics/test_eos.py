@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from util import make_state
+from sph_cases import make_state
 
 from radsph.physics.backend import CpuBackend
 

@@ -3,7 +3,7 @@
 import numba
 import numpy as np
 import pytest
-from util import lattice, make_state
+from sph_cases import lattice, make_state
 
 from radsph.physics.backend import CpuBackend
 from radsph.physics.ghosts import SymmetryPlanes

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 from numba import njit
-from util import lattice, make_state
+from sph_cases import lattice, make_state
 
 from radsph.physics.backend import CpuBackend
 from radsph.physics.kernel import dw_over_r_numpy, kernel_w_dw, w_numpy

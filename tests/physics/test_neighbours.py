@@ -1,7 +1,7 @@
 """Neighbour search against brute force (sec. 2.4)."""
 
 import numpy as np
-from util import make_state
+from sph_cases import make_state
 
 from radsph.physics.backend import CpuBackend
 
