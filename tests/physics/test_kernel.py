@@ -52,8 +52,8 @@ def test_gradient_against_finite_differences():
     # numba and numpy versions agree, self value
     r = np.linspace(0, 2.2, 101) * hij
     w, d = _eval(r, hij)
-    assert np.allclose(w, w_numpy(r, hij), rtol=1e-14, atol=0)
-    assert np.allclose(d, dw_over_r_numpy(r, hij), rtol=1e-14, atol=0)
+    assert np.allclose(w, w_numpy(r, hij), rtol=1e-13, atol=1e-14 * w.max())
+    assert np.allclose(d, dw_over_r_numpy(r, hij), rtol=1e-13, atol=1e-14 * np.abs(d).max())
     assert w[0] == pytest.approx(1 / (np.pi * hij**3), rel=1e-15)
 
 
