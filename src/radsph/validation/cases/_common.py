@@ -107,6 +107,12 @@ class CaseBuilder:
             self._corner_index[key] = int(self.add_nodes(np.asarray(key))[0])
         return self._corner_index[key]
 
+    def add_box_node(self, point) -> int:
+        """A free node that only widens the node box, to move the reserve point away."""
+        nid = int(self.add_nodes(np.asarray(point, float))[0])
+        self.meta.setdefault("box_nodes", []).append(nid)
+        return nid
+
     def all_nodes(self) -> np.ndarray:
         return np.vstack(self.node_xyz) if self.node_xyz else np.zeros((0, 3))
 
@@ -206,14 +212,15 @@ class CaseBuilder:
                                         area=area, normal=[float(v) for v in normal], **extra))
 
     def add_inlet(self, part_id, quad_centres, normal, side, dist, fct_vn, rho_in,
-                  energy=0.0, fct_rho=0, fct_e=0, title="inlet") -> int:
+                  energy=0.0, fct_rho=0, fct_e=0, title="inlet", vn_max=0.0) -> int:
         surf, area = self.add_quad_surface(quad_centres, normal, side, title)
         iid = self.next_id("inout")
         self.blocks.append(dw.sph_inout_inlet(iid, title, part_id, surf, dist, fct_IDVn=fct_vn,
                                               Fscaler=rho_in, fct_IDr=fct_rho, fct_IDE=fct_e,
                                               FscaleE=energy))
         self._inout_meta(iid, 1, title, surf, area, normal, Dist=dist, rho_in=rho_in,
-                         n_segments=len(np.asarray(quad_centres).reshape(-1, 3)))
+                         n_segments=len(np.asarray(quad_centres).reshape(-1, 3)),
+                         vn_max=vn_max, part_id=part_id)
         return iid
 
     def add_outlet(self, part_id, quad_centres, normal, side, dist, fct_p=0, scale_p=0.0,

@@ -65,7 +65,8 @@ def build(resolution: int, variant: str = "a") -> CaseBuilder:
     b.add_inivel((U, 0.0, 0.0), b.add_gene_group(fluid, "fluid"))
 
     fct_u = b.constant_function(U, tstop, "inlet velocity")
-    b.add_inlet(1, cross_section(0.0, nz, dx), (1.0, 0.0, 0.0), dx, dist, fct_u, RHO0)
+    b.add_inlet(1, cross_section(0.0, nz, dx), (1.0, 0.0, 0.0), dx, dist, fct_u, RHO0,
+                vn_max=U)
     outlet_sec = cross_section(L, nz, dx)
     if variant == "a":
         fct_p = b.constant_function(0.0, tstop, "outlet pressure")

@@ -48,7 +48,10 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     channel_walls(b, H, dx, "SLIDE")
     fct_u = b.add_function([0.0, T, T + 1e-6, 10 * T], [U, U, 0.0, 0.0], "inlet velocity")
     b.add_inlet(1, cross_section(0.0, nz, dx), (1.0, 0.0, 0.0), dx, DIST_FACTOR * h, fct_u,
-                RHO0)
+                RHO0, vn_max=U)
+    # the node box is only the inlet and section quads: widen it so that the reserve point
+    # (min corner minus a quarter of the box) lies well away from the inlet zone
+    b.add_box_node((U * T, NY * dx, H))
     x_cs = 5 * dx
     cs = b.add_section(1, cross_section(x_cs, nz, dx), (1.0, 0.0, 0.0), dx, title="section")
     b.add_th_flow([cs])

@@ -94,7 +94,8 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
         b.add_plane((L, 0.0, 0.0), (-1.0, 0.0, 0.0), "SLIDE", "end x=L")
         tstop = 0.8 * L / s
         fct = b.constant_function(V_IN, tstop, "inlet velocity")
-        b.add_inlet(1, column_section(0.0, NC, dx), (1.0, 0.0, 0.0), dx, dist, fct, rho1)
+        b.add_inlet(1, column_section(0.0, NC, dx), (1.0, 0.0, 0.0), dx, dist, fct, rho1,
+                    vn_max=V_IN)
         b.add_reserve(1, RESERVE_MARGIN * NC * NC * rho1 / RHO0 * V_IN * tstop / dx + NC * NC)
         probes = _probe_cells(b, ids, xyz, dx)
         dt = estimate_dt(h, float(eos().sound_speed(rho1)), AV_SHOCK)
@@ -130,7 +131,7 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
         fct = b.constant_function(left[1], T, "inlet velocity")
         energy = left[2] / (1.4 - 1.0)  # energy per unit volume rho e = p / (gamma - 1)
         b.add_inlet(1, column_section(0.0, 4, dx), (1.0, 0.0, 0.0), dx, DIST_FACTOR * h, fct,
-                    left[0], energy=energy)
+                    left[0], energy=energy, vn_max=left[1])
         b.add_reserve(1, RESERVE_MARGIN * 16 * left[1] * T / dx + 16)
         dt = estimate_dt(h, 1.6, AV_SHOCK)
         n_now = sum(len(v) for v in b.particles.values())

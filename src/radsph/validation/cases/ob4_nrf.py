@@ -69,7 +69,7 @@ def build(resolution: int, variant: str = "lc1") -> CaseBuilder:
     fct_v = b.add_function(t, vn, "pulse velocity")
     fct_r = b.add_function(t, RHO0 * (1 + vn / C0), "pulse density")
     b.add_inlet(1, column_section(0.0, NC, dx), (1.0, 0.0, 0.0), dx, dist, fct_v, 1.0,
-                fct_rho=fct_r)
+                fct_rho=fct_r, vn_max=AMPLITUDE / (RHO0 * C0))
     lc = lc_over_sigma(variant) * SIGMA
     b.add_nrf(1, column_section(L, NC, dx), (-1.0, 0.0, 0.0), dx, dist, lc, 0.0)
     b.add_reserve(1, 2 * NC * NC)

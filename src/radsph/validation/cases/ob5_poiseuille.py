@@ -62,7 +62,8 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     b.add_inivel((U, 0.0, 0.0), b.add_gene_group(fluid, "fluid"))
     dist = DIST_FACTOR * h
     fct_u = b.constant_function(U, tstop, "inlet velocity")
-    b.add_inlet(1, cross_section(0.0, nz, dx), (1.0, 0.0, 0.0), dx, dist, fct_u, RHO0)
+    b.add_inlet(1, cross_section(0.0, nz, dx), (1.0, 0.0, 0.0), dx, dist, fct_u, RHO0,
+                vn_max=U)
     fct_p = b.constant_function(0.0, tstop, "outlet pressure")
     out = b.add_outlet(1, cross_section(L, nz, dx), (-1.0, 0.0, 0.0), dx, dist, fct_p=fct_p,
                        scale_p=1.0)

@@ -58,7 +58,8 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     dist = DIST_FACTOR * h
     fct_v = b.constant_function(V, tstop, "jet velocity")
     inlet = grid(centres(-0.5 * B, nb, dx), centres(0.0, NY, dx), [Z_IN])
-    b.add_inlet(1, inlet, (0.0, 0.0, -1.0), dx, dist, fct_v, RHO0, title="jet inlet")
+    b.add_inlet(1, inlet, (0.0, 0.0, -1.0), dx, dist, fct_v, RHO0, title="jet inlet",
+                vn_max=V)
     sheet = lambda x: grid([x], centres(0.0, NY, dx), centres(0.0, nb, dx))  # noqa: E731
     right = b.add_outlet(1, sheet(X), (-1.0, 0.0, 0.0), dx, dist, title="outlet x=+X")
     left = b.add_outlet(1, sheet(-X), (1.0, 0.0, 0.0), dx, dist, title="outlet x=-X")
