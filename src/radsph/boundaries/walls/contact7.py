@@ -524,7 +524,8 @@ class Contact7:
     """One ``/INTER/TYPE7`` between SPH particle nodes and shell segments.
 
     Attributes read by the outputs: ``inter_id``, ``reaction`` (3,) force of the particles
-    on the wall [M L T^-2], ``energy`` elastic contact energy [M L^2 T^-2], ``n_contacts``,
+    on the wall [M L T^-2], ``energy`` elastic contact energy [M L^2 T^-2], ``n_contacts``
+    (pairs in contact),
     ``dt_kinematic``, ``dt_penalty`` [T], ``warnings`` (list of str).
     """
 
@@ -717,14 +718,15 @@ class Contact7:
         xn = np.ascontiguousarray(nodes.x)
         if self.need_build(xs, live, xn):
             self.build(xs, live, xn)
-        before = int(self.removed.sum())
+        n_removed = int(self.removed.sum())
+        prev = self.removed.copy() if n_removed else None
         kernel = _contact_forces_par if xs.shape[0] >= PARALLEL_MIN else _contact_forces_ser
-        kernel(xs, vs, ms, live, self.removed, self.cand_start, self.cand,
-                        self.segments, xn, np.ascontiguousarray(nodes.v), self.gap, self.K0,
-                        self.VIS_S, self.Fric, self.VIS_F, float(dt or 0.0), self._Fsec,
-                        self._pF, self._pH, self._pE, self._pOn, self._dt_kin, self._dt_pen)
-        if int(self.removed.sum()) != before:
-            self._warn_removed(before)
+        kernel(xs, vs, ms, live, self.removed, self.cand_start, self.cand, self.segments, xn,
+               np.ascontiguousarray(nodes.v), self.gap, self.K0, self.VIS_S, self.Fric,
+               self.VIS_F, float(dt or 0.0), self._Fsec, self._pF, self._pH, self._pE,
+               self._pOn, self._dt_kin, self._dt_pen)
+        if int(self.removed.sum()) != n_removed:
+            self._warn_removed(prev)
         _add_forces(rows, live, self._Fsec, state.a)
         reaction = np.zeros(3)
         self.energy, self.n_contacts = _scatter_reaction(self.cand, self.segments, self._pF,
@@ -734,9 +736,9 @@ class Contact7:
         self.dt_kinematic = float(np.min(self._dt_kin))  # inf on the non-live rows
         self.dt_penalty = float(np.min(self._dt_pen))
 
-    def _warn_removed(self, before: int) -> None:
-        idx = np.nonzero(self.removed)[0]
-        for i in idx[before:] if before < idx.size else []:
+    def _warn_removed(self, prev: np.ndarray | None) -> None:
+        new = self.removed != 0 if prev is None else (self.removed != 0) & (prev == 0)
+        for i in np.nonzero(new)[0]:
             node = int(self.sec_nodes[i])
             nid = int(self.node_ids[node]) if self.node_ids is not None else node
             self.warnings.append(f"NODE {nid} DE-ACTIVATED FROM INTERFACE {self.inter_id}")
