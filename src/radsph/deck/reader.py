@@ -141,7 +141,11 @@ def read_deck(path, engine=None, ignore_unsupported: bool = False) -> Model:
     path = os.fspath(path)
     ctx = Context()
     b = Builder(Model(path=path), ctx)
-    blocks = split_blocks(read_lines(path, ctx), ctx)
+    try:
+        blocks = split_blocks(read_lines(path, ctx), ctx)
+    except Exception as exc:  # e.g. an unreadable or pathological file
+        ctx.error(Where(path), "(deck)", f"cannot read the deck ({type(exc).__name__}: {exc})")
+        raise DeckError(ctx.errors) from None
     if not blocks or blocks[0].parts != ["BEGIN"]:
         first = blocks[0].where() if blocks else Where(path, 1)
         if not any(blk.parts == ["BEGIN"] for blk in blocks):
@@ -189,7 +193,11 @@ def read_deck(path, engine=None, ignore_unsupported: bool = False) -> Model:
     eng_path = os.fspath(engine) if engine else engine_path_for(path)
     if engine or (eng_path and os.path.isfile(eng_path)):
         eng_unsupported: list[Block] = []
-        b.model.engine = read_engine(eng_path, ctx, eng_unsupported)
+        try:
+            b.model.engine = read_engine(eng_path, ctx, eng_unsupported)
+        except Exception as exc:
+            ctx.error(Where(eng_path), "(engine deck)",
+                      f"cannot read the engine deck ({type(exc).__name__}: {exc})")
         unsupported.extend(eng_unsupported)
         if b.model.engine.runname and b.model.runname and \
                 b.model.engine.runname != b.model.runname:
