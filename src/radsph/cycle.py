@@ -69,6 +69,15 @@ class RunResult:
         return self.n_particles * self.cycles / max(self.wall_time, 1e-12)
 
 
+@dataclass
+class Walls:
+    """The walls of a run, for the outputs: /RWALL, /INTER/TYPE7 and /RBODY (reactions)."""
+
+    rwalls: list
+    contacts: list
+    rbodies: list
+
+
 class Simulation:
     """A model and its state, advanced cycle by cycle in Radioss order."""
 
@@ -76,8 +85,11 @@ class Simulation:
                  write_outputs: bool = True, quiet: bool = True):
         from radsph.boundaries.inout import InOutSet
         from radsph.boundaries.walls.bcs import build_fixed_directions
+        from radsph.boundaries.walls.contact7 import build_contacts
         from radsph.boundaries.walls.impvel import build_imposed_velocities
+        from radsph.boundaries.walls.rbody import build_rigid_bodies, deactivated_shells
         from radsph.boundaries.walls.rwall import build_rigid_walls
+        from radsph.boundaries.walls.shell_dt import shell_time_step
         from radsph.loads import build_gravities
         from radsph.physics.backend import CpuBackend
         from radsph.physics.ghosts import SymmetryPlanes
@@ -92,7 +104,13 @@ class Simulation:
         self.fixed = build_fixed_directions(model)
         self.impvels = build_imposed_velocities(model)
         self.rwalls = build_rigid_walls(model)
-        self.walls = self.rwalls
+        self.rbodies = build_rigid_bodies(model, self.nodes, self.state)
+        self.contacts = build_contacts(model, self.state, self.nodes)
+        self.shell_dt = shell_time_step(
+            model, self.nodes.x, exclude=deactivated_shells(model, self.rbodies))
+        self.walls = Walls(self.rwalls, self.contacts, self.rbodies)
+        for item in self.contacts + self.rbodies:
+            model.warnings.extend(getattr(item, "warnings", []))
         self.time = 0.0
         self.cycle = 0
         self.dt = 0.0
@@ -156,12 +174,22 @@ class Simulation:
         be.mirror_ghost_stress(s)
         tic = self._timed("material", tic)
         be.forces(s)
-        nodes.a[:] = 0.0
         be.smoothing_length(s, dt1)
         tic = self._timed("forces", tic)
+        nodes.a[:] = 0.0
+        for contact in self.contacts:  # meshed walls: forces before a = F/m
+            contact.compute_forces(s, nodes, t, dt1)
+        for body in self.rbodies:
+            body.gather_forces(nodes, s)
+        tic = self._timed("walls", tic)
 
         dt2, row = be.time_step(s, self.dtfac)
         self.dt_kind, self.dt_id = "SPCEL", int(s.node_id[row]) if row >= 0 else 0
+        for contact in self.contacts:
+            if contact.time_step() < dt2:
+                dt2, self.dt_kind, self.dt_id = contact.time_step(), "INTER", contact.inter_id
+        if self.shell_dt.dt < dt2:
+            dt2, self.dt_kind, self.dt_id = self.shell_dt.dt, "SHELL", self.shell_dt.elem_id
         if not np.isfinite(dt2) or dt2 <= 0:
             raise SolverStop("no valid time step (NaN or zero)", t, self.cycle,
                              [f"particle ID {self.dt_id}"])
@@ -173,6 +201,9 @@ class Simulation:
         act = s.active == 1
         s.a[act] /= s.mass[act, None]
         s.a[~act] = 0.0
+        massive = nodes.mass > 0
+        nodes.a[massive] /= nodes.mass[massive, None]
+        nodes.a[~massive] = 0.0
         tic = self._timed("forces", tic)
 
         self._kinematics(t, dt1, dt2, dt12)
@@ -218,6 +249,8 @@ class Simulation:
             self.work_loads += iv.apply(s, nodes, t, dt2, dt12)
         for wall in self.rwalls:
             self.work_loads += wall.apply(s, nodes, dt2, dt12)
+        for body in self.rbodies:
+            body.set_velocities(nodes, s, dt12)
 
     def _refresh_node_rows(self) -> None:
         from radsph.state_builder import refresh_particle_rows
