@@ -275,13 +275,17 @@ def compact(slot, cand_start, nbr_start, nbr):
 
 @njit(cache=True)
 def need_resort_kernel(x, x_sort, h, h_sort, active, sorted_flag, fac):
-    """Serial re-sort test (sec. 2.4); exact min/max, so thread-count independent."""
+    """Serial re-sort test (sec. 2.4); exact min/max, so thread-count independent.
+
+    ``sorted_flag[i]`` is 1 for rows active at the last sort; it is cleared here for rows
+    found inactive, so a row deactivated then reused forces a re-sort."""
     n = x.shape[0]
     lo = np.full(3, 1e300)
     hi = np.full(3, -1e300)
     any_act = False
     for i in range(n):
         if active[i] != 1:
+            sorted_flag[i] = 0   # deactivated: its lists are stale if it comes back
             continue
         if sorted_flag[i] != 1:
             return True
