@@ -31,7 +31,7 @@ import numpy as np
 from radsph.boundaries.inout import reserve as reserve_ops
 from radsph.boundaries.inout.functions import lookup
 from radsph.boundaries.inout.surfaces import segment_centroids, segment_normals
-from radsph.boundaries.inout.zones import Condition, inlet_zone
+from radsph.boundaries.inout.zones import Condition, inlet_zone, set_end_velocity
 from radsph.errors import SolverStop
 
 _INJECT_TOL = 1e-9
@@ -154,13 +154,6 @@ class InletCondition(Condition):
         n = state.zone_normal[rows]
         u = state.v[rows] + state.a[rows] * dt12
         un = np.sum(u * n, axis=1)
-        vstar = u + (vn - un)[:, None] * n
-        m = state.mass[rows]
-        work = float(np.sum(0.5 * m * (np.sum(vstar ** 2, axis=1) - np.sum(u ** 2, axis=1))))
-        if dt12 > 0.0:
-            state.a[rows] = (vstar - state.v[rows]) / dt12
-        else:
-            state.v[rows] = vstar
-            state.a[rows] = 0.0
+        work = set_end_velocity(state, rows, u + (vn - un)[:, None] * n, dt12)
         self.external_work += work
         return work

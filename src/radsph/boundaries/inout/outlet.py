@@ -38,7 +38,7 @@ from radsph.boundaries.inout.flow_filter import ButterworthFilter
 from radsph.boundaries.inout.functions import lookup
 from radsph.boundaries.inout.section import CrossingCounter
 from radsph.boundaries.inout.surfaces import FAR
-from radsph.boundaries.inout.zones import Condition, outlet_zone
+from radsph.boundaries.inout.zones import Condition, outlet_zone, set_end_velocity
 
 
 def pressure_of(sig: np.ndarray) -> np.ndarray:
@@ -212,14 +212,7 @@ class OutletCondition(Condition):
         vi = extrapolate_velocity(rows, p, state.x, state.v, state.a, state.mass, state.rho,
                                   state.h, nonout, np.asarray(nl.nbr_start, np.int64),
                                   np.asarray(nl.nbr), state.n, dt12, state.zone_normal)
-        u = state.v[rows] + state.a[rows] * dt12
-        m = state.mass[rows]
-        work = float(np.sum(0.5 * m * (np.sum(vi ** 2, axis=1) - np.sum(u ** 2, axis=1))))
-        if dt12 > 0.0:
-            state.a[rows] = (vi - state.v[rows]) / dt12
-        else:
-            state.v[rows] = vi
-            state.a[rows] = 0.0
+        work = set_end_velocity(state, rows, vi, dt12)
         self.external_work += work
         return work
 

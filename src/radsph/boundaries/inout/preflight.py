@@ -2,7 +2,8 @@
 
 * Reserve: for each part fed by inlets, the particles needed until Tstop are estimated
   from the inlet functions, ``sum_J floor(integral_0^Tstop rho(t) A_J |Vn(t)| dt / mp)``,
-  and compared with the part's reserve.
+  and compared with the part's reserve (an upper bound when outlets of the same part
+  return particles for reuse; the warning then says so).
 * Inlet segment areas: the particle spacing along the flow is ``mp/(rho_in A_J)``; it
   matches the spacing ``dx = (mp/rho_ref)^(1/3)`` of the part's lattice when
   ``A_J = mp/(rho_in dx)``.  Segments farther than 20 % from that area are reported.
@@ -35,11 +36,17 @@ def check(inout, state, tstop: float) -> list[str]:
         have = int(state.reserve.count[p]) if state.reserve is not None else 0
         if need > have:
             ids = ", ".join(f"/SPH/INOUT/{c.inout_id}" for c in conds)
-            warnings.append(
-                f"WARNING: {ids} (inlet of part {conds[0].part_id}) needs about {need} reserve "
-                f"particles until Tstop = {tstop:.6g}, but the part's reserve holds {have}: "
-                f"add at least {need - have} to /SPH/RESERVE/{conds[0].part_id} or the run "
-                f"will stop when the reserve is empty")
+            text = (f"WARNING: {ids} (inlet of part {conds[0].part_id}) needs about {need} "
+                    f"reserve particles until Tstop = {tstop:.6g}, but the part's reserve "
+                    f"holds {have}: add at least {need - have} to "
+                    f"/SPH/RESERVE/{conds[0].part_id} or the run will stop when the reserve "
+                    f"is empty")
+            outs = [c for c in inout.conditions if c.Ityp in (2, 3) and c.part_index == p]
+            if outs:
+                text += (" (unless the outlets " + ", ".join(
+                    f"/SPH/INOUT/{c.inout_id}" for c in outs) + " of the same part return "
+                    "enough particles in time: they are reused)")
+            warnings.append(text)
     for c in inlets:
         rho0 = c.rho(0.0)
         rho = rho0 if rho0 > 0.0 else c.rho_ref

@@ -76,6 +76,21 @@ class Condition:
         return np.flatnonzero(state.zone == self.zone_flag)
 
 
+def set_end_velocity(state, rows: np.ndarray, v_end: np.ndarray, dt12: float) -> float:
+    """Make ``v + a DT12 = v_end`` on ``rows`` through their acceleration (or set ``v``
+    when ``DT12 = 0``); returns the kinetic-energy change ``m (|v_end|^2 - |u|^2)/2``
+    against the predicted ``u = v + a DT12``, which is external work."""
+    u = state.v[rows] + state.a[rows] * dt12
+    m = state.mass[rows]
+    work = float(np.sum(0.5 * m * (np.sum(v_end ** 2, axis=1) - np.sum(u ** 2, axis=1))))
+    if dt12 > 0.0:
+        state.a[rows] = (v_end - state.v[rows]) / dt12
+    else:
+        state.v[rows] = v_end
+        state.a[rows] = 0.0
+    return work
+
+
 def candidate_rows(state, part_index: int, verts: np.ndarray, margin: float) -> np.ndarray:
     """Active rows of the part strictly inside the box of ``verts`` grown by ``margin``."""
     lo = verts.reshape(-1, 3).min(axis=0) - margin
