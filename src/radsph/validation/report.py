@@ -95,7 +95,6 @@ def write_markdown(path: Path, records: list[RunRecord], conv: list[tuple], titl
         if rec.status != "ok":
             lines.append(f"| {rec.case} | {v} | {rec.resolution} | (run) | - | - | - | - | "
                          f"**FAIL** | {rec.status} |")
-            continue
         for r in rec.rows:
             lines.append(f"| {rec.case} | {v} | {rec.resolution} | {r.quantity} | "
                          f"{_num(r.reference)} | {_num(r.measured)} | {_num(r.error)} "

@@ -18,7 +18,6 @@ from pathlib import Path
 
 from radsph.validation import cases as case_registry
 from radsph.validation.cases._common import load_setup, setup_line
-from radsph.validation.metrics import missing_row
 from radsph.validation.report import RunRecord, convergence, plot_case, write_markdown
 
 
@@ -51,7 +50,7 @@ def run_case(mod, resolution: int, variant, work: Path, threads=None, runner=Non
         result = runner(str(deck), out=str(folder), threads=threads)
     except Exception as exc:  # a run that stops is a failed row, not a crash of the report
         rec.status = f"run stopped: {type(exc).__name__}: {exc}".replace("|", "/")[:300]
-        rec.rows = [missing_row("run", rec.status)]
+        rec.rows = []
         (folder / "validation_error.txt").write_text(traceback.format_exc())
         return rec
     rec.wall_time = float(getattr(result, "wall_time", time.perf_counter() - t0))
@@ -64,9 +63,13 @@ def run_case(mod, resolution: int, variant, work: Path, threads=None, runner=Non
         measured = mod.measure(result, setup)
         rec.measured = measured
         rec.rows = mod.compare(measured, ref)
+        status = int(getattr(result, "status", 0) or 0)
+        if status != 0:  # a solver stop (exit status 3): the rows are kept for the record
+            reason = str(getattr(result, "reason", "")).replace("|", "/")[:200]
+            rec.status = f"solver stopped with status {status}: {reason}"
     except Exception as exc:
         rec.status = f"measure failed: {type(exc).__name__}: {exc}".replace("|", "/")[:300]
-        rec.rows = [missing_row("measure", rec.status)]
+        rec.rows = []
         (folder / "validation_error.txt").write_text(traceback.format_exc())
     return rec
 
