@@ -1,7 +1,15 @@
 """Up-front warnings (reserve too small, uneven inlet segments) and the listing."""
 
 import numpy as np
-from inout_builders import function, grid_surface, inlet_spec, make_model, make_nodes, make_state
+from inout_builders import (
+    function,
+    grid_surface,
+    inlet_spec,
+    make_model,
+    make_nodes,
+    make_state,
+    points_spec,
+)
 
 from radsph.boundaries.inout import InOutSet
 from radsph.boundaries.inout.preflight import needed_particles
@@ -39,3 +47,19 @@ def test_listing_describes_every_condition():
     text = "\n".join(lines)
     assert "/SPH/INOUT/9" in text and "INLET" in text and "part 1" in text
     assert "segments 4" in text and "area 0.04" in text and "Dist 0.25" in text
+
+
+def test_reversed_outlet_and_overlapping_zones_are_reported():
+    x = np.array([[0.05, 0.05, z] for z in np.arange(0.05, 1.0, 0.1)])
+    # fluid below z = 0.9; a correct outlet there has its normal -z (into the fluid)
+    good = points_spec(2, 2, [0, 0, 0.9], [0, 1, 0.9], [1, 0, 0.9], Dist=0.3)
+    reversed_ = points_spec(2, 2, [0, 0, 0.9], [1, 0, 0.9], [0, 1, 0.9], Dist=0.3)
+    overlapping = points_spec(3, 2, [0, 0, 0.8], [0, 1, 0.8], [1, 0, 0.8], Dist=0.3)
+    x = np.vstack([x, [[0.05, 0.05, 0.95]]])
+    for specs, expect in (([good], []), ([reversed_], ["point out of the fluid"]),
+                          ([good, overlapping], ["overlap"])):
+        state = make_state(x[x[:, 2] < 0.9] if specs[0] is reversed_ else x, 0, h=0.11)
+        inout = InOutSet(make_model(specs), state, None)
+        got = [w for w in inout.warnings if "Dist =" not in w]
+        assert len(got) == len(expect) and all(
+            e in w for e, w in zip(expect, got, strict=True)), got

@@ -119,7 +119,7 @@ class InOutSet:
         self.m_initial = float(np.sum(state.mass[active]))
         self.n_total = state.n
         self.nearest = np.full(state.n, -1, np.int64)
-        self.warnings = preflight.check(self, state, tstop) if self.conditions else []
+        self.warnings = preflight.check(self, state, nodes, tstop) if self.conditions else []
 
     # ------------------------------------------------------------------ helpers
     @property
@@ -179,9 +179,9 @@ class InOutSet:
             rows = c.zone_rows(state)
             if rows.size == 0:
                 continue
-            if start.shape[0] < state.n + 1:
+            if start.shape[0] < state.n + 1:   # no neighbour lists: switch nothing off
                 near = np.full(rows.size, -1, np.int64)
-                has = np.zeros(rows.size, np.uint8)
+                has = np.ones(rows.size, np.uint8)
             else:
                 near, has = nearest_non_outgoing(rows, state.x, start, nbr, state.n, owner,
                                                  nonout)

@@ -7,6 +7,10 @@
 * Inlet segment areas: the particle spacing along the flow is ``mp/(rho_in A_J)``; it
   matches the spacing ``dx = (mp/rho_ref)^(1/3)`` of the part's lattice when
   ``A_J = mp/(rho_in dx)``.  Segments farther than 20 % from that area are reported.
+* Orientation: particles within ``Dist`` on the negative side of a surface only (none on
+  the side the normal points to) suggest a normal pointing out of the fluid.
+* Overlapping zones of conditions of the same part (keyword comment 8): the particles
+  in both zones at the start are counted; the later condition wins.
 * ``Dist`` below twice the smoothing length of the part (keyword comment 7) and NRF with
   ``lc <= 0`` are reported.
 """
@@ -24,9 +28,49 @@ def needed_particles(inlet, tstop: float) -> int:
     return int(np.sum(np.floor(per_area * inlet.areas / inlet.mp + 1e-9)))
 
 
-def check(inout, state, tstop: float) -> list[str]:
+def _zone_masks(inout, state, nodes):
+    """For conditions of Ityp 1-3: (rows, zone mask, fluid-side count, other-side count)
+    on the starting positions."""
+    out = {}
+    for c in inout.conditions:
+        if c.Ityp not in (1, 2, 3) or (nodes is None and c.surface.mode != 1):
+            continue
+        rows, d, _ = c.distances(state, c.surface.vertices(state, nodes), c.Dist)
+        plus = (d > 0.0) & (d < c.Dist)
+        minus = (d < 0.0) & (d > -c.Dist)
+        zone = (plus | (d == 0.0)) if c.Ityp == 1 else minus
+        out[c.index] = (rows, zone, int(np.count_nonzero(plus)), int(np.count_nonzero(minus)))
+    return out
+
+
+def check(inout, state, nodes, tstop: float) -> list[str]:
     """Warnings (text lines) about the /SPH/INOUT set-up; empty when all is well."""
     warnings: list[str] = []
+    zones = _zone_masks(inout, state, nodes)
+    for c in inout.conditions:
+        if c.index not in zones:
+            continue
+        _, _, fluid_side, other_side = zones[c.index]
+        if fluid_side == 0 and other_side > 0:
+            warnings.append(
+                f"WARNING: /SPH/INOUT/{c.inout_id}: {other_side} particles of part {c.part_id} "
+                f"lie within Dist behind the surface and none in front of it: its normal "
+                f"seems to point out of the fluid (it must point into the fluid; reverse the "
+                f"segment node order or swap M1 and M2)")
+    for a in inout.conditions:
+        for b in inout.conditions:
+            if a.index >= b.index or a.part_index != b.part_index:
+                continue
+            if a.index not in zones or b.index not in zones:
+                continue
+            ra, za, _, _ = zones[a.index]
+            rb, zb, _, _ = zones[b.index]
+            both = np.intersect1d(ra[za], rb[zb]).size
+            if both:
+                warnings.append(
+                    f"WARNING: the zones of /SPH/INOUT/{a.inout_id} and /SPH/INOUT/{b.inout_id} "
+                    f"overlap ({both} particles in both at the start): /SPH/INOUT/{b.inout_id} "
+                    f"wins there; zones must not overlap")
     inlets = [c for c in inout.conditions if c.Ityp == 1]
     by_part: dict[int, list] = {}
     for c in inlets:
