@@ -61,6 +61,12 @@ def _kinetic(v, mass, active):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
+def order_is_1(part, order_tab, out):
+    for i in prange(part.shape[0]):
+        out[i] = 1 if order_tab[part[i]] == 1 else 0
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
 def _book_work(wfvis, pvis, active, dt12):
     for i in prange(wfvis.shape[0]):
         if active[i] == 1:
@@ -177,6 +183,7 @@ class CpuBackend:
         self._vol = np.zeros(n)
         self._nbr_start = np.zeros(n + 1, np.int64)
         self._sw = np.zeros(n)
+        self._has_b = np.zeros(n, np.uint8)
         if self._sorted.shape[0] != n:
             self._sorted = np.zeros(n, np.uint8)
 
@@ -275,6 +282,7 @@ class CpuBackend:
         correction_kernel(nb.nbr_start, nb.nbr, state.x, g.x, g.owner, state.h, self._vol,
                           state.active, state.part, self.order_tab, state.alpha,
                           state.dalpha, state.B)
+        order_is_1(state.part, self.order_tab, self._has_b)
         if g.n:
             p = self.planes
             gh.ghost_vectors(state.dalpha, g.owner, g.plane, p.normal, p.tied, False, g.dalpha)
@@ -322,9 +330,9 @@ class CpuBackend:
                           self._vol, self._sw)
         forces_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
                       state.rho, state.mass, self._vol, self._sw, state.c, state.alpha,
-                      state.dalpha, state.B, state.sig, g.dalpha, g.B, g.sig, state.part,
-                      self.qa_tab, self.qb_tab, state.active, self.use_stab, self._rstab,
-                      grstab, self._sstab, state.a, self.pvis)
+                      state.dalpha, state.B, self._has_b, state.sig, g.dalpha, g.B, g.sig,
+                      state.part, self.qa_tab, self.qb_tab, state.active, self.use_stab,
+                      self._rstab, grstab, self._sstab, state.a, self.pvis)
 
     def smoothing_length(self, state: ParticleState, dt1: float) -> None:
         """h <- h (1 + div v DT1 k), h_1D = 3 bounds (2.11)."""

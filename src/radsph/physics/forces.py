@@ -129,8 +129,11 @@ def stab_tensor_kernel(sig, active, part, xi_tab, dpnear, rstab, sstab):
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c,
-                  alpha, dalpha, bmat, sig, gdalpha, gb, gsig, part, qa_tab, qb_tab,
+                  alpha, dalpha, bmat, has_b, sig, gdalpha, gb, gsig, part, qa_tab, qb_tab,
                   active, use_stab, rstab, grstab, sstab, force, pvis):
+    """``sig_i`` and ``R_i`` are applied once to the sums of their gradients
+    (``F_i = sig_i sum vv G_i - sum vv sig_j G_j``); ``has_b[j]`` = 1 when ``B_j`` is not
+    zero (Order 1), so Order -1/0 neighbours skip the matrix product."""
     n = x.shape[0]
     for i in prange(n):
         force[i, 0] = 0.0
@@ -139,27 +142,62 @@ def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c
         pvis[i] = 0.0
         if active[i] != 1:
             continue
-        f0 = 0.0
-        f1 = 0.0
-        f2 = 0.0
+        # sums: sum vv G_i (t), sum vv sig_j G_j (q), stab sum k G_i (ts), sum k R_j G_j (qs),
+        # viscous force (fv)
+        t0 = 0.0
+        t1 = 0.0
+        t2 = 0.0
+        q0 = 0.0
+        q1 = 0.0
+        q2 = 0.0
+        ts0 = 0.0
+        ts1 = 0.0
+        ts2 = 0.0
+        qs0 = 0.0
+        qs1 = 0.0
+        qs2 = 0.0
+        fv0 = 0.0
+        fv1 = 0.0
+        fv2 = 0.0
         pw = 0.0
         vi = vol[i]
-        si = sig[i]
-        bi = bmat[i]
-        ai = alpha[i]
+        al = alpha[i]
+        m00 = al + bmat[i, 0]
+        m01 = bmat[i, 1]
+        m02 = bmat[i, 2]
+        m10 = bmat[i, 3]
+        m11 = al + bmat[i, 4]
+        m12 = bmat[i, 5]
+        m20 = bmat[i, 6]
+        m21 = bmat[i, 7]
+        m22 = al + bmat[i, 8]
+        dai0 = dalpha[i, 0]
+        dai1 = dalpha[i, 1]
+        dai2 = dalpha[i, 2]
         qai = qa_tab[part[i]]
         qbi = qb_tab[part[i]]
         swi = sw[i]
+        hi = h[i]
+        ci = c[i]
+        rhoi = rho[i]
+        mi = mass[i]
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
+        vi0 = v[i, 0]
+        vi1 = v[i, 1]
+        vi2 = v[i, 2]
+        ssi = sstab[i]
         for p in range(nbr_start[i], nbr_start[i + 1]):
             j = nbr[p]
             if j < n:
                 o = j
-                d0 = x[i, 0] - x[j, 0]
-                d1 = x[i, 1] - x[j, 1]
-                d2 = x[i, 2] - x[j, 2]
-                u0 = v[i, 0] - v[j, 0]
-                u1 = v[i, 1] - v[j, 1]
-                u2 = v[i, 2] - v[j, 2]
+                d0 = xi0 - x[j, 0]
+                d1 = xi1 - x[j, 1]
+                d2 = xi2 - x[j, 2]
+                u0 = vi0 - v[j, 0]
+                u1 = vi1 - v[j, 1]
+                u2 = vi2 - v[j, 2]
                 da = dalpha[j]
                 bj = bmat[j]
                 sj = sig[j]
@@ -167,69 +205,90 @@ def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c
             else:
                 g = j - n
                 o = gowner[g]
-                d0 = x[i, 0] - gx[g, 0]
-                d1 = x[i, 1] - gx[g, 1]
-                d2 = x[i, 2] - gx[g, 2]
-                u0 = v[i, 0] - gv[g, 0]
-                u1 = v[i, 1] - gv[g, 1]
-                u2 = v[i, 2] - gv[g, 2]
+                d0 = xi0 - gx[g, 0]
+                d1 = xi1 - gx[g, 1]
+                d2 = xi2 - gx[g, 2]
+                u0 = vi0 - gv[g, 0]
+                u1 = vi1 - gv[g, 1]
+                u2 = vi2 - gv[g, 2]
                 da = gdalpha[g]
                 bj = gb[g]
                 sj = gsig[g]
                 rj = grstab[g]
+            if active[o] != 1:
+                continue
             r2 = d0 * d0 + d1 * d1 + d2 * d2
-            hij = 0.5 * (h[i] + h[o])
+            hij = 0.5 * (hi + h[o])
             w, dw = kernel_w_dw(np.sqrt(r2), hij)
             g0 = dw * d0
             g1 = dw * d1
             g2 = dw * d2
+            gi0 = m00 * g0 + m01 * g1 + m02 * g2 + w * dai0
+            gi1 = m10 * g0 + m11 * g1 + m12 * g2 + w * dai1
+            gi2 = m20 * g0 + m21 * g1 + m22 * g2 + w * dai2
             aj = alpha[o]
-            gi0 = ai * g0 + w * dalpha[i, 0] + bi[0] * g0 + bi[1] * g1 + bi[2] * g2
-            gi1 = ai * g1 + w * dalpha[i, 1] + bi[3] * g0 + bi[4] * g1 + bi[5] * g2
-            gi2 = ai * g2 + w * dalpha[i, 2] + bi[6] * g0 + bi[7] * g1 + bi[8] * g2
-            gj0 = -aj * g0 + w * da[0] - (bj[0] * g0 + bj[1] * g1 + bj[2] * g2)
-            gj1 = -aj * g1 + w * da[1] - (bj[3] * g0 + bj[4] * g1 + bj[5] * g2)
-            gj2 = -aj * g2 + w * da[2] - (bj[6] * g0 + bj[7] * g1 + bj[8] * g2)
+            gj0 = w * da[0] - aj * g0
+            gj1 = w * da[1] - aj * g1
+            gj2 = w * da[2] - aj * g2
+            if has_b[o] != 0:
+                gj0 -= bj[0] * g0 + bj[1] * g1 + bj[2] * g2
+                gj1 -= bj[3] * g0 + bj[4] * g1 + bj[5] * g2
+                gj2 -= bj[6] * g0 + bj[7] * g1 + bj[8] * g2
             vv = vi * vol[o]
-            t0 = ((si[0] * gi0 + si[3] * gi1 + si[5] * gi2)
-                  - (sj[0] * gj0 + sj[3] * gj1 + sj[5] * gj2))
-            t1 = ((si[3] * gi0 + si[1] * gi1 + si[4] * gi2)
-                  - (sj[3] * gj0 + sj[1] * gj1 + sj[4] * gj2))
-            t2 = ((si[5] * gi0 + si[4] * gi1 + si[2] * gi2)
-                  - (sj[5] * gj0 + sj[4] * gj1 + sj[2] * gj2))
-            f0 += vv * t0
-            f1 += vv * t1
-            f2 += vv * t2
+            t0 += vv * gi0
+            t1 += vv * gi1
+            t2 += vv * gi2
+            q0 += vv * (sj[0] * gj0 + sj[3] * gj1 + sj[5] * gj2)
+            q1 += vv * (sj[3] * gj0 + sj[1] * gj1 + sj[4] * gj2)
+            q2 += vv * (sj[5] * gj0 + sj[4] * gj1 + sj[2] * gj2)
             if use_stab:
-                ss = 0.5 * (sstab[i] + sstab[o])
+                ss = 0.5 * (ssi + sstab[o])
                 if ss > 0.0:
-                    ri = rstab[i]
                     ww = w * hij * hij * hij
                     ww = ww * ww
                     k = vv * ww * ww * ss
-                    f0 += k * ((ri[0] * gi0 + ri[3] * gi1 + ri[5] * gi2)
-                               - (rj[0] * gj0 + rj[3] * gj1 + rj[5] * gj2))
-                    f1 += k * ((ri[3] * gi0 + ri[1] * gi1 + ri[4] * gi2)
-                               - (rj[3] * gj0 + rj[1] * gj1 + rj[4] * gj2))
-                    f2 += k * ((ri[5] * gi0 + ri[4] * gi1 + ri[2] * gi2)
-                               - (rj[5] * gj0 + rj[4] * gj1 + rj[2] * gj2))
+                    ts0 += k * gi0
+                    ts1 += k * gi1
+                    ts2 += k * gi2
+                    qs0 += k * (rj[0] * gj0 + rj[3] * gj1 + rj[5] * gj2)
+                    qs1 += k * (rj[3] * gj0 + rj[1] * gj1 + rj[4] * gj2)
+                    qs2 += k * (rj[5] * gj0 + rj[4] * gj1 + rj[2] * gj2)
             mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
             if mu < 0.0:
                 mu *= 0.5 * (swi + sw[o])
                 qa = 0.5 * (qai + qa_tab[part[o]])
                 qb = 0.5 * (qbi + qb_tab[part[o]])
-                cb = 0.5 * (c[i] + c[o])
-                pi_ij = (qa * mu * mu - qb * cb * mu) * 2.0 / (rho[i] + rho[o])
-                k = -0.5 * mass[i] * mass[o] * pi_ij
-                fv0 = k * (gi0 - gj0)
-                fv1 = k * (gi1 - gj1)
-                fv2 = k * (gi2 - gj2)
-                f0 += fv0
-                f1 += fv1
-                f2 += fv2
-                pp = 0.5 * (fv0 * u0 + fv1 * u1 + fv2 * u2)
+                cb = 0.5 * (ci + c[o])
+                pi_ij = (qa * mu * mu - qb * cb * mu) * 2.0 / (rhoi + rho[o])
+                k = -0.5 * mi * mass[o] * pi_ij
+                e0 = k * (gi0 - gj0)
+                e1 = k * (gi1 - gj1)
+                e2 = k * (gi2 - gj2)
+                fv0 += e0
+                fv1 += e1
+                fv2 += e2
+                pp = 0.5 * (e0 * u0 + e1 * u1 + e2 * u2)
                 if pp < 0.0:
                     pw += pp
+        s0 = sig[i, 0]
+        s1 = sig[i, 1]
+        s2 = sig[i, 2]
+        s3 = sig[i, 3]
+        s4 = sig[i, 4]
+        s5 = sig[i, 5]
+        f0 = (s0 * t0 + s3 * t1 + s5 * t2) - q0 + fv0
+        f1 = (s3 * t0 + s1 * t1 + s4 * t2) - q1 + fv1
+        f2 = (s5 * t0 + s4 * t1 + s2 * t2) - q2 + fv2
+        if use_stab:
+            r0 = rstab[i, 0]
+            r1 = rstab[i, 1]
+            r2 = rstab[i, 2]
+            r3 = rstab[i, 3]
+            r4 = rstab[i, 4]
+            r5 = rstab[i, 5]
+            f0 += (r0 * ts0 + r3 * ts1 + r5 * ts2) - qs0
+            f1 += (r3 * ts0 + r1 * ts1 + r4 * ts2) - qs1
+            f2 += (r5 * ts0 + r4 * ts1 + r2 * ts2) - qs2
         force[i, 0] = f0
         force[i, 1] = f1
         force[i, 2] = f2
