@@ -94,10 +94,10 @@ class CpuBackend:
     * ``need_resort(state) -> bool``: first reflects back the active particles that crossed a
       plane (walls 1.6, for every ``Ilev``, decisions.md 9), then applies the re-sort test of
       sec. 2.4 (always True before the first re-sort or when a row became active).
-    * ``resort(state)``: permutes the rows into cell order (``state.permute``; the
-      permutation is kept in ``self.last_perm``, new row k = old row perm[k]), selects the
-      ghosts, builds the candidate CSR (real then ghost extended indices), stores
-      ``x_sort``, ``h_sort``.
+    * ``resort(state)``: rebounds crossed particles, permutes the rows into cell order
+      (``state.permute``; the permutation is kept in ``self.last_perm`` and returned, new
+      row k = old row perm[k]), selects the ghosts, builds the candidate CSR (real then
+      ghost extended indices), stores ``x_sort``, ``h_sort``.
     * ``classify(state)``: refreshes ghost positions, builds the true-neighbour CSR
       (``r < h_i + h_j``, active), reduces h of rows with more than ``Lneigh`` neighbours.
     * ``update_ghosts(state)``: ghost x and v from their owners.
@@ -212,8 +212,12 @@ class CpuBackend:
                                        np.sqrt(1.0 + self.alpha_sort)))
 
     def resort(self, state: ParticleState) -> np.ndarray:
-        """Cell-order permutation of rows, ghosts and candidate lists; returns the perm."""
+        """Cell-order permutation of rows, ghosts and candidate lists; returns the perm.
+
+        Crossed particles are reflected first (as in ``need_resort``), so that no active
+        particle stays behind a plane on cycles that re-sort (decisions.md 9)."""
         self._alloc(state.n)
+        self.rebound(state)
         size, lo, dims, keys = cell_grid(state.x, state.h, state.active, self.alpha_sort)
         perm = cell_permutation(keys)
         state.permute(perm)

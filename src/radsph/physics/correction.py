@@ -66,6 +66,8 @@ def correction_kernel(nbr_start, nbr, x, gx, gowner, h, vol, active, part, order
                 d0 = x[i, 0] - gx[j - n, 0]
                 d1 = x[i, 1] - gx[j - n, 1]
                 d2 = x[i, 2] - gx[j - n, 2]
+            if active[o] != 1:   # deactivated after the classification (outlet)
+                continue
             r = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
             w, dw = kernel_w_dw(r, 0.5 * (h[i] + h[o]))
             vj = vol[o]

@@ -58,6 +58,8 @@ def smoothing_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, alpha, 
                 vj0 = gv[g, 0]
                 vj1 = gv[g, 1]
                 vj2 = gv[g, 2]
+            if active[o] != 1:
+                continue
             aj = 0.0 if order_tab[part[o]] == 1 else alpha[o]
             wt = kernel_w(np.sqrt(d0 * d0 + d1 * d1 + d2 * d2), 0.5 * (h[i] + h[o]))
             k = mass[o] * wt * (ai + aj) / (rho[i] + rho[o])
