@@ -174,6 +174,8 @@ def active_fields(state) -> dict[str, np.ndarray]:
 def th_columns(th, keyword: str, group: int, variable: str) -> dict[int, np.ndarray]:
     """Columns ``KEYWORD/group/object/VAR`` of a time history, keyed by object ID."""
     out = {}
+    if not th:
+        return out
     prefix = f"{keyword}/{group}/"
     suffix = f"/{variable}"
     for name in th:
@@ -186,10 +188,11 @@ def th_columns(th, keyword: str, group: int, variable: str) -> dict[int, np.ndar
 
 
 def th_time(th) -> np.ndarray:
+    """The ``time`` column, or an empty array when the run wrote no time history."""
     for key in ("time", "TIME", "Time"):
-        if key in th:
+        if th and key in th:
             return np.asarray(th[key], float)
-    raise KeyError("time history has no 'time' column")
+    return np.zeros(0)
 
 
 def sphcel_pressure(th, group: int, cells) -> np.ndarray | None:

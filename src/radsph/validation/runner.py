@@ -59,16 +59,18 @@ def run_case(mod, resolution: int, variant, work: Path, threads=None, runner=Non
     if n is None:
         n = int(result.state.active.sum())
     rec.n_particles = int(n)
+    status = int(getattr(result, "status", 0) or 0)
+    if status != 0:  # a solver stop (exit status 3): what was measured is kept for the record
+        reason = str(getattr(result, "reason", "")).replace("|", "/")[:200]
+        rec.status = f"solver stopped with status {status}: {reason}"
     try:
         measured = mod.measure(result, setup)
         rec.measured = measured
         rec.rows = mod.compare(measured, ref)
-        status = int(getattr(result, "status", 0) or 0)
-        if status != 0:  # a solver stop (exit status 3): the rows are kept for the record
-            reason = str(getattr(result, "reason", "")).replace("|", "/")[:200]
-            rec.status = f"solver stopped with status {status}: {reason}"
     except Exception as exc:
-        rec.status = f"measure failed: {type(exc).__name__}: {exc}".replace("|", "/")[:300]
+        if rec.status == "ok":
+            rec.status = ""
+        rec.status += f" measure failed: {type(exc).__name__}: {exc}".replace("|", "/")[:300]
         rec.rows = []
         (folder / "validation_error.txt").write_text(traceback.format_exc())
     return rec

@@ -141,8 +141,11 @@ def compare(measured: dict, ref: dict) -> list[mt.Row]:
         rows.append(mt.rel_row(f"mass rate {label}", ref["mdot"], rate, TOLERANCE["mass rate"]))
     if not measured["rates"]:
         rows.append(mt.missing_row("mass rate", "no SPH_FLOW columns in the time history"))
+    # README: |M(t) - M0| < 1 %, "at least one layer of particles"
+    layer = ref["n_layer"] * ref["M0"] / measured["n_start"]
     rows.append(mt.rel_row("active mass at end", ref["M0"], measured["mass_end"],
-                           TOLERANCE["mass drift"]))
+                           max(TOLERANCE["mass drift"], layer / ref["M0"]),
+                           "tolerance max(1 %, one layer)"))
     dn = measured["n_end"] - measured["n_start"]
     rows.append(mt.Row("particle count change", 0.0, dn, abs(dn), ref["n_layer"],
                        abs(dn) <= ref["n_layer"], "abs", "tolerance: one injection layer"))
