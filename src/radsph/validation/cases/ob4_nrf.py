@@ -117,7 +117,8 @@ def measure(result, setup: dict) -> dict:
     out["curves"]["p(t) at L-5sigma"] = dict(x=t, y=p2 / setup["amplitude"], xlabel="t [s]",
                                              ylabel="p / A")
     out["curves"]["reflection"] = dict(x=[setup["lc_over_sigma"]], y=[out["ratio"]],
-                                       xlabel="lc / sigma", ylabel="max|p_r| / A", xlog=True)
+                                       xlabel="lc / sigma", ylabel="max|p_r| / A", xlog=True,
+                                       style="o")
     return out
 
 
