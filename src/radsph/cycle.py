@@ -69,6 +69,24 @@ class RunResult:
         return self.n_particles * self.cycles / max(self.wall_time, 1e-12)
 
 
+def reserve_time_step(state: ParticleState, dtfac: float) -> tuple[float, int]:
+    """Step of the particles an inlet would inject (no active particle yet).
+
+    dt = DTFAC h_new / (q + sqrt(q^2 + c^2)), q = qb c + 2 nu / h_new (mu_max = 0),
+    with the reference sound speed of the part's material (radioss_sph_inout.md 2.12).
+    """
+    parts, mats = state.parts, state.materials
+    if state.n == 0 or parts is None:
+        return np.inf, -1
+    p = state.part
+    h = parts.h_new[p]
+    c = np.sqrt(np.abs(mats.eos[parts.mat[p], 1]) / mats.rho_ref[parts.mat[p]])
+    q = parts.qb[p] * c + 2.0 * mats.nu_visc[parts.mat[p]] / h
+    dt = dtfac * h / (q + np.sqrt(q * q + c * c))
+    row = int(np.argmin(dt))
+    return float(dt[row]), row
+
+
 @dataclass
 class Walls:
     """The walls of a run, for the outputs: /RWALL, /INTER/TYPE7 and /RBODY (reactions)."""
@@ -184,6 +202,8 @@ class Simulation:
         tic = self._timed("walls", tic)
 
         dt2, row = be.time_step(s, self.dtfac)
+        if row < 0:  # no active particle yet (an inlet fills an empty domain)
+            dt2, row = reserve_time_step(s, self.dtfac)
         self.dt_kind, self.dt_id = "SPCEL", int(s.node_id[row]) if row >= 0 else 0
         for contact in self.contacts:
             if contact.time_step() < dt2:
