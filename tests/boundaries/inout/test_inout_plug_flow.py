@@ -19,7 +19,11 @@ from inout_builders import (
 )
 
 from radsph.boundaries.inout import InOutSet
-from radsph.boundaries.inout.surfaces import _signed_distances_parallel, boxes
+from radsph.boundaries.inout.surfaces import (
+    _signed_distances_parallel,
+    _signed_distances_serial,
+    boxes,
+)
 
 DX = 0.1
 
@@ -67,7 +71,7 @@ def test_plug_flow_fluxes_agree_and_mass_is_accounted():
     assert np.allclose(state.v[state.active == 1], [0, 0, 1.0])
 
 
-def test_signed_distances_do_not_depend_on_the_thread_count():
+def test_signed_distances_do_not_depend_on_the_thread_count_or_the_loop():
     rng = np.random.default_rng(1)
     xyz, segs = grid_surface(5, 5, 0.1, tri=True)
     verts = np.ascontiguousarray(xyz[segs])
@@ -83,3 +87,5 @@ def test_signed_distances_do_not_depend_on_the_thread_count():
     finally:
         numba.set_num_threads(old)
     assert np.array_equal(d1, d2) and np.array_equal(n1, n2)
+    d3, n3 = _signed_distances_serial(pts, verts, is_tri, lo, hi)
+    assert np.array_equal(d1, d3) and np.array_equal(n1, n3)

@@ -38,7 +38,12 @@ from radsph.boundaries.inout.flow_filter import ButterworthFilter
 from radsph.boundaries.inout.functions import lookup
 from radsph.boundaries.inout.section import CrossingCounter
 from radsph.boundaries.inout.surfaces import FAR
-from radsph.boundaries.inout.zones import Condition, outlet_zone, set_end_velocity
+from radsph.boundaries.inout.zones import (
+    PARALLEL_MIN_ROWS,
+    Condition,
+    outlet_zone,
+    set_end_velocity,
+)
 
 
 def pressure_of(sig: np.ndarray) -> np.ndarray:
@@ -89,42 +94,77 @@ def drop_inactive_from_neighbour_lists(state) -> None:
     nl.nbr_start = new_start
 
 
+@njit(cache=True)
+def _extrapolated(i, p, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12, zone_normal):
+    """Velocity of zone row i extrapolated from its nearest non-outgoing particle p."""
+    upx = v[p, 0] + a[p, 0] * dt12
+    upy = v[p, 1] + a[p, 1] * dt12
+    upz = v[p, 2] + a[p, 2] * dt12
+    g = np.zeros((3, 3))
+    wsum = mass[p] / rho[p] / (math.pi * h[p] ** 3)
+    for jj in range(nbr_start[p], nbr_start[p + 1]):
+        j = nbr[jj]
+        if j >= n or j == p or nonout[j] == 0:
+            continue
+        vj = mass[j] / rho[j]
+        dx0, dx1, dx2 = x[p, 0] - x[j, 0], x[p, 1] - x[j, 1], x[p, 2] - x[j, 2]
+        r = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
+        hh = 0.5 * (h[p] + h[j])
+        wsum += vj * kernel_w(r, hh)
+        if r > 0.0:
+            f = vj * kernel_dw_over_r(r, hh)
+            du0 = v[j, 0] + a[j, 0] * dt12 - upx
+            du1 = v[j, 1] + a[j, 1] * dt12 - upy
+            du2 = v[j, 2] + a[j, 2] * dt12 - upz
+            g[0, 0] += f * du0 * dx0
+            g[0, 1] += f * du0 * dx1
+            g[0, 2] += f * du0 * dx2
+            g[1, 0] += f * du1 * dx0
+            g[1, 1] += f * du1 * dx1
+            g[1, 2] += f * du1 * dx2
+            g[2, 0] += f * du2 * dx0
+            g[2, 1] += f * du2 * dx1
+            g[2, 2] += f * du2 * dx2
+    if wsum > 0.0:
+        g /= wsum
+    ex, ey, ez = x[i, 0] - x[p, 0], x[i, 1] - x[p, 1], x[i, 2] - x[p, 2]
+    vx = upx + g[0, 0] * ex + g[0, 1] * ey + g[0, 2] * ez
+    vy = upy + g[1, 0] * ex + g[1, 1] * ey + g[1, 2] * ez
+    vz = upz + g[2, 0] * ex + g[2, 1] * ey + g[2, 2] * ez
+    nx, ny, nz = zone_normal[i, 0], zone_normal[i, 1], zone_normal[i, 2]
+    vout = vx * nx + vy * ny + vz * nz
+    if vout < 0.0:
+        vx, vy, vz = vx - vout * nx, vy - vout * ny, vz - vout * nz
+    return vx, vy, vz
+
+
 @njit(parallel=True, cache=True)
-def extrapolate_velocity(rows, near, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12,
-                         zone_normal):
-    """Extrapolated velocity of each zone row from its nearest non-outgoing particle."""
-    k = rows.shape[0]
-    out = np.zeros((k, 3))
-    for q in prange(k):
-        i = rows[q]
-        p = near[q]
-        up = v[p] + a[p] * dt12
-        g = np.zeros((3, 3))
-        wsum = mass[p] / rho[p] / (math.pi * h[p] ** 3)
-        for jj in range(nbr_start[p], nbr_start[p + 1]):
-            j = nbr[jj]
-            if j >= n or j == p or nonout[j] == 0:
-                continue
-            vj = mass[j] / rho[j]
-            dx = x[p] - x[j]
-            r = math.sqrt(dx @ dx)
-            hh = 0.5 * (h[p] + h[j])
-            wsum += vj * kernel_w(r, hh)
-            if r > 0.0:
-                f = vj * kernel_dw_over_r(r, hh)
-                du = v[j] + a[j] * dt12 - up
-                for c1 in range(3):
-                    for c2 in range(3):
-                        g[c1, c2] += f * du[c1] * dx[c2]
-        if wsum > 0.0:
-            g /= wsum
-        vi = up + g @ (x[i] - x[p])
-        zn = zone_normal[i]
-        vout = vi @ zn
-        if vout < 0.0:
-            vi = vi - vout * zn
-        out[q] = vi
+def _extrapolate_parallel(rows, near, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12,
+                          zone_normal):
+    out = np.zeros((rows.shape[0], 3))
+    for q in prange(rows.shape[0]):
+        out[q, 0], out[q, 1], out[q, 2] = _extrapolated(
+            rows[q], near[q], x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12,
+            zone_normal)
     return out
+
+
+@njit(cache=True)
+def _extrapolate_serial(rows, near, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12,
+                        zone_normal):
+    out = np.zeros((rows.shape[0], 3))
+    for q in range(rows.shape[0]):
+        out[q, 0], out[q, 1], out[q, 2] = _extrapolated(
+            rows[q], near[q], x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12,
+            zone_normal)
+    return out
+
+
+def extrapolate_velocity(rows, near, *args):
+    """Extrapolated velocity of each zone row from its nearest non-outgoing particle
+    (module doc); serial below ``PARALLEL_MIN_ROWS`` rows, same result either way."""
+    kernel = _extrapolate_parallel if rows.shape[0] >= PARALLEL_MIN_ROWS else _extrapolate_serial
+    return kernel(rows, near, *args)
 
 
 class OutletCondition(Condition):

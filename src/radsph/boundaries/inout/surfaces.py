@@ -148,118 +148,164 @@ def node_velocities(state, nodes, idx: np.ndarray) -> np.ndarray:
 # ----------------------------------------------------------------------------- distance kernels
 
 @njit(cache=True)
-def _closest_on_triangle(p, a, b, c):
-    """Closest point of triangle abc to p (Voronoi regions of vertices, edges, face)."""
-    ab = b - a
-    ac = c - a
-    ap = p - a
-    d1 = ab @ ap
-    d2 = ac @ ap
+def _triangle_distance2(px, py, pz, ax, ay, az, bx, by, bz, cx, cy, cz):
+    """Squared distance of p to triangle abc, and the side of p w.r.t. its plane
+    (``(p - a).(ab x ac)``, 0 for a degenerate triangle).
+
+    Closest point by the Voronoi regions of the vertices, edges and face; scalar
+    arithmetic only (no temporary arrays).
+    """
+    abx, aby, abz = bx - ax, by - ay, bz - az
+    acx, acy, acz = cx - ax, cy - ay, cz - az
+    apx, apy, apz = px - ax, py - ay, pz - az
+    nx = aby * acz - abz * acy
+    ny = abz * acx - abx * acz
+    nz = abx * acy - aby * acx
+    side = apx * nx + apy * ny + apz * nz
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
     if d1 <= 0.0 and d2 <= 0.0:
-        return a.copy()
-    bp = p - b
-    d3 = ab @ bp
-    d4 = ac @ bp
-    if d3 >= 0.0 and d4 <= d3:
-        return b.copy()
-    vc = d1 * d4 - d3 * d2
-    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
-        return a + (d1 / (d1 - d3)) * ab
-    cp = p - c
-    d5 = ab @ cp
-    d6 = ac @ cp
-    if d6 >= 0.0 and d5 <= d6:
-        return c.copy()
-    vb = d5 * d2 - d1 * d6
-    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
-        return a + (d2 / (d2 - d6)) * ac
-    va = d3 * d6 - d5 * d4
-    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
-        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b)
-    denom = va + vb + vc
-    if denom == 0.0:  # degenerate triangle: nearest of its vertices
-        return a.copy()
-    v = vb / denom
-    w = vc / denom
-    return a + ab * v + ac * w
+        qx, qy, qz = ax, ay, az
+    else:
+        bpx, bpy, bpz = px - bx, py - by, pz - bz
+        d3 = abx * bpx + aby * bpy + abz * bpz
+        d4 = acx * bpx + acy * bpy + acz * bpz
+        cpx, cpy, cpz = px - cx, py - cy, pz - cz
+        d5 = abx * cpx + aby * cpy + abz * cpz
+        d6 = acx * cpx + acy * cpy + acz * cpz
+        vc = d1 * d4 - d3 * d2
+        vb = d5 * d2 - d1 * d6
+        va = d3 * d6 - d5 * d4
+        if d3 >= 0.0 and d4 <= d3:
+            qx, qy, qz = bx, by, bz
+        elif vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+            s = d1 / (d1 - d3)
+            qx, qy, qz = ax + s * abx, ay + s * aby, az + s * abz
+        elif d6 >= 0.0 and d5 <= d6:
+            qx, qy, qz = cx, cy, cz
+        elif vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+            s = d2 / (d2 - d6)
+            qx, qy, qz = ax + s * acx, ay + s * acy, az + s * acz
+        elif va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+            s = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+            qx, qy, qz = bx + s * (cx - bx), by + s * (cy - by), bz + s * (cz - bz)
+        else:
+            den = va + vb + vc
+            if den == 0.0:   # degenerate triangle: its first vertex
+                qx, qy, qz = ax, ay, az
+            else:
+                v = vb / den
+                w = vc / den
+                qx = ax + abx * v + acx * w
+                qy = ay + aby * v + acy * w
+                qz = az + abz * v + acz * w
+    ex, ey, ez = px - qx, py - qy, pz - qz
+    return ex * ex + ey * ey + ez * ez, side
 
 
 @njit(cache=True)
-def _cross(u, v):
-    return np.array([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-                     u[0] * v[1] - u[1] * v[0]])
+def _normal_tuple(v):
+    d1x = 0.5 * (v[1, 0] + v[2, 0] - v[0, 0] - v[3, 0])
+    d1y = 0.5 * (v[1, 1] + v[2, 1] - v[0, 1] - v[3, 1])
+    d1z = 0.5 * (v[1, 2] + v[2, 2] - v[0, 2] - v[3, 2])
+    d2x = 0.5 * (v[2, 0] + v[3, 0] - v[0, 0] - v[1, 0])
+    d2y = 0.5 * (v[2, 1] + v[3, 1] - v[0, 1] - v[1, 1])
+    d2z = 0.5 * (v[2, 2] + v[3, 2] - v[0, 2] - v[1, 2])
+    nx = d1y * d2z - d1z * d2y
+    ny = d1z * d2x - d1x * d2z
+    nz = d1x * d2y - d1y * d2x
+    nn = math.sqrt(nx * nx + ny * ny + nz * nz)
+    if nn > 0.0:
+        return nx / nn, ny / nn, nz / nn
+    return 0.0, 0.0, 0.0
 
 
 @njit(cache=True)
 def segment_normal(v):
     """Unit right-hand normal of one segment v (4, 3)."""
-    n = _cross(0.5 * (v[1] + v[2] - v[0] - v[3]), 0.5 * (v[2] + v[3] - v[0] - v[1]))
-    nn = math.sqrt(n @ n)
-    if nn > 0.0:
-        n = n / nn
-    return n
+    nx, ny, nz = _normal_tuple(v)
+    return np.array([nx, ny, nz])
+
+
+@njit(cache=True)
+def _segment_distance(px, py, pz, v, is_tri):
+    """Signed distance of p to segment v (4, 3) (see module doc)."""
+    best = np.inf
+    side = 0.0
+    best_k = 0
+    if is_tri:
+        best, side = _triangle_distance2(px, py, pz, v[0, 0], v[0, 1], v[0, 2],
+                                         v[1, 0], v[1, 1], v[1, 2], v[2, 0], v[2, 1], v[2, 2])
+    else:
+        cx = 0.25 * (v[0, 0] + v[1, 0] + v[2, 0] + v[3, 0])
+        cy = 0.25 * (v[0, 1] + v[1, 1] + v[2, 1] + v[3, 1])
+        cz = 0.25 * (v[0, 2] + v[1, 2] + v[2, 2] + v[3, 2])
+        for k in range(4):
+            k1 = (k + 1) % 4
+            d2, sd = _triangle_distance2(px, py, pz, v[k, 0], v[k, 1], v[k, 2],
+                                         v[k1, 0], v[k1, 1], v[k1, 2], cx, cy, cz)
+            if d2 < best:
+                best = d2
+                side = sd
+                best_k = k
+    if side == 0.0:   # degenerate sub-triangle (or p in its plane): the segment normal
+        nx, ny, nz = _normal_tuple(v)
+        k = 0 if is_tri else best_k
+        side = (px - v[k, 0]) * nx + (py - v[k, 1]) * ny + (pz - v[k, 2]) * nz
+    dist = math.sqrt(best)
+    return dist if side >= 0.0 else -dist
 
 
 @njit(cache=True)
 def segment_signed_distance(p, v, is_tri):
     """Signed distance of point p (3,) to segment v (4, 3) (see module doc)."""
-    nseg = segment_normal(v)
-    best = np.inf
-    side = 0.0
-    ntri = 1 if is_tri else 4
-    centre = 0.25 * (v[0] + v[1] + v[2] + v[3])
-    for k in range(ntri):
-        if is_tri:
-            a = v[0]
-            b = v[1]
-            c = v[2]
-        else:
-            a = v[k]
-            b = v[(k + 1) % 4]
-            c = centre
-        q = _closest_on_triangle(p, a, b, c)
-        e = p - q
-        dist = math.sqrt(e @ e)
-        if dist < best:
-            best = dist
-            nt = _cross(b - a, c - a)
-            nn = math.sqrt(nt @ nt)
-            if nn > 1e-300:
-                side = ((p - a) @ nt) / nn
-            else:
-                side = (p - a) @ nseg
-    return best if side >= 0.0 else -best
+    return _segment_distance(p[0], p[1], p[2], v, is_tri)
 
 
 @njit(cache=True)
-def _distance_to_surface(p, verts, is_tri, seg_lo, seg_hi):
-    """Signed distance of p to the surface and the (summed) normal of its nearest segments.
+def _box_gap2(px, py, pz, lo, hi, j):
+    gx = max(lo[j, 0] - px, px - hi[j, 0], 0.0)
+    gy = max(lo[j, 1] - py, py - hi[j, 1], 0.0)
+    gz = max(lo[j, 2] - pz, pz - hi[j, 2], 0.0)
+    return gx * gx + gy * gy + gz * gz
 
-    A segment whose box is farther than the best distance so far is skipped.
+
+@njit(cache=True)
+def _distance_to_surface(px, py, pz, verts, is_tri, seg_lo, seg_hi):
+    """Signed distance of p to the surface and the (summed) unit normal of its nearest
+    segments.  The segment with the nearest box is measured first; then a segment whose
+    box is farther than the best distance so far is skipped (it cannot be nearer).
     """
-    best = FAR
-    nacc = np.zeros(3)
-    for j in range(verts.shape[0]):
-        gap2 = 0.0
-        for c in range(3):
-            g = max(seg_lo[j, c] - p[c], p[c] - seg_hi[j, c], 0.0)
-            gap2 += g * g
-        ab = abs(best)
-        if gap2 > ab * ab * (1.0 + 2.1e-3):
+    nseg = verts.shape[0]
+    first = 0
+    gmin = np.inf
+    for j in range(nseg):
+        g = _box_gap2(px, py, pz, seg_lo, seg_hi, j)
+        if g < gmin:
+            gmin = g
+            first = j
+    best = _segment_distance(px, py, pz, verts[first], is_tri[first])
+    nx, ny, nz = _normal_tuple(verts[first])
+    for j in range(nseg):
+        if j == first:
             continue
-        d = segment_signed_distance(p, verts[j], is_tri[j])
+        ab = abs(best)
+        if _box_gap2(px, py, pz, seg_lo, seg_hi, j) > ab * ab * (1.0 + 2.1e-3):
+            continue
+        d = _segment_distance(px, py, pz, verts[j], is_tri[j])
         ad = abs(d)
         if ad < ab * (1.0 - 1e-3):
             best = d
-            nacc = segment_normal(verts[j])
+            nx, ny, nz = _normal_tuple(verts[j])
         elif ad <= ab * (1.0 + 1e-3):
-            nacc = nacc + segment_normal(verts[j])
+            mx, my, mz = _normal_tuple(verts[j])
+            nx, ny, nz = nx + mx, ny + my, nz + mz
             if ad < ab:
                 best = d
-    nn = math.sqrt(nacc @ nacc)
+    nn = math.sqrt(nx * nx + ny * ny + nz * nz)
     if nn > 0.0:
-        nacc = nacc / nn
-    return best, nacc
+        nx, ny, nz = nx / nn, ny / nn, nz / nn
+    return best, nx, ny, nz
 
 
 @njit(parallel=True, cache=True)
@@ -268,7 +314,12 @@ def _signed_distances_parallel(pts, verts, is_tri, seg_lo, seg_hi):
     d_out = np.full(k, FAR)
     n_out = np.zeros((k, 3))
     for i in prange(k):
-        d_out[i], n_out[i] = _distance_to_surface(pts[i], verts, is_tri, seg_lo, seg_hi)
+        d, nx, ny, nz = _distance_to_surface(pts[i, 0], pts[i, 1], pts[i, 2], verts, is_tri,
+                                             seg_lo, seg_hi)
+        d_out[i] = d
+        n_out[i, 0] = nx
+        n_out[i, 1] = ny
+        n_out[i, 2] = nz
     return d_out, n_out
 
 
@@ -278,21 +329,28 @@ def _signed_distances_serial(pts, verts, is_tri, seg_lo, seg_hi):
     d_out = np.full(k, FAR)
     n_out = np.zeros((k, 3))
     for i in range(k):
-        d_out[i], n_out[i] = _distance_to_surface(pts[i], verts, is_tri, seg_lo, seg_hi)
+        d, nx, ny, nz = _distance_to_surface(pts[i, 0], pts[i, 1], pts[i, 2], verts, is_tri,
+                                             seg_lo, seg_hi)
+        d_out[i] = d
+        n_out[i, 0] = nx
+        n_out[i, 1] = ny
+        n_out[i, 2] = nz
     return d_out, n_out
 
 
-PARALLEL_MIN = 512  # below this many points a serial loop beats the thread start-up
+# Point-segment pairs below which the serial loop is used: starting the threads costs
+# more than the work (and much more when the cores are shared with other processes).
+PARALLEL_MIN_WORK = 1_000_000
 
 
 def signed_distances(pts, verts, is_tri, seg_lo, seg_hi):
     """Signed distance of each point to the surface and the normal of its nearest segment.
 
     pts (k, 3); verts (nseg, 4, 3); seg_lo/seg_hi (nseg, 3) segment bounding boxes.
-    Returns d (k,) and unit normals (k, 3).  One writer per point: the result does not
-    depend on the thread count.
+    Returns d (k,) and unit normals (k, 3).  One writer per point and the same per-point
+    code in both loops: the result does not depend on the thread count or the loop used.
     """
-    if pts.shape[0] >= PARALLEL_MIN:
+    if pts.shape[0] * max(verts.shape[0], 1) >= PARALLEL_MIN_WORK:
         return _signed_distances_parallel(pts, verts, is_tri, seg_lo, seg_hi)
     return _signed_distances_serial(pts, verts, is_tri, seg_lo, seg_hi)
 

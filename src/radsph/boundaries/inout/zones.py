@@ -95,11 +95,26 @@ def candidate_rows(state, part_index: int, verts: np.ndarray, margin: float) -> 
     """Active rows of the part strictly inside the box of ``verts`` grown by ``margin``."""
     lo = verts.reshape(-1, 3).min(axis=0) - margin
     hi = verts.reshape(-1, 3).max(axis=0) + margin
-    x = state.x
-    inside = ((state.part == part_index) & (state.active == 1)
-              & (x[:, 0] > lo[0]) & (x[:, 0] < hi[0]) & (x[:, 1] > lo[1]) & (x[:, 1] < hi[1])
-              & (x[:, 2] > lo[2]) & (x[:, 2] < hi[2]))
-    return np.flatnonzero(inside)
+    return _rows_in_box(state.part, state.active, state.x, part_index, lo, hi)
+
+
+@njit(cache=True)
+def _rows_in_box(part, active, x, p, lo, hi):
+    """Ascending rows of part p, active, with lo < x < hi (one serial pass)."""
+    keep = np.zeros(part.shape[0], np.bool_)
+    count = 0
+    for i in range(part.shape[0]):
+        if (part[i] == p and active[i] == 1 and lo[0] < x[i, 0] < hi[0]
+                and lo[1] < x[i, 1] < hi[1] and lo[2] < x[i, 2] < hi[2]):
+            keep[i] = True
+            count += 1
+    rows = np.empty(count, np.int64)
+    k = 0
+    for i in range(part.shape[0]):
+        if keep[i]:
+            rows[k] = i
+            k += 1
+    return rows
 
 
 def inlet_zone(d: np.ndarray, Dist: float) -> np.ndarray:
@@ -120,7 +135,53 @@ def non_outgoing(state, is_inlet_flag: np.ndarray) -> np.ndarray:
     return ((state.active == 1) & is_inlet_flag[state.zone]).astype(np.uint8)
 
 
+@njit(cache=True)
+def _nearest_of_row(i, x, nbr_start, nbr, n, ghost_owner, nonout):
+    best = math.inf
+    nearest = -1
+    has = 0
+    for jj in range(nbr_start[i], nbr_start[i + 1]):
+        j = nbr[jj]
+        if j == i:
+            continue
+        if j >= n:
+            g = j - n
+            if g < ghost_owner.shape[0] and nonout[ghost_owner[g]] == 1:
+                has = 1
+            continue
+        if nonout[j] == 0:
+            continue
+        has = 1
+        r2 = (x[j, 0] - x[i, 0]) ** 2 + (x[j, 1] - x[i, 1]) ** 2 + (x[j, 2] - x[i, 2]) ** 2
+        if r2 < best:
+            best = r2
+            nearest = j
+    return nearest, has
+
+
 @njit(parallel=True, cache=True)
+def _nearest_parallel(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
+    k = rows.shape[0]
+    nearest = np.full(k, -1, np.int64)
+    has = np.zeros(k, np.uint8)
+    for q in prange(k):
+        nearest[q], has[q] = _nearest_of_row(rows[q], x, nbr_start, nbr, n, ghost_owner, nonout)
+    return nearest, has
+
+
+@njit(cache=True)
+def _nearest_serial(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
+    k = rows.shape[0]
+    nearest = np.full(k, -1, np.int64)
+    has = np.zeros(k, np.uint8)
+    for q in range(k):
+        nearest[q], has[q] = _nearest_of_row(rows[q], x, nbr_start, nbr, n, ghost_owner, nonout)
+    return nearest, has
+
+
+PARALLEL_MIN_ROWS = 20_000  # below this the serial loop beats starting the threads
+
+
 def nearest_non_outgoing(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
     """For each row: (nearest non-outgoing real true neighbour or -1, has any).
 
@@ -128,27 +189,5 @@ def nearest_non_outgoing(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
     through their owner row, but only real rows can be the nearest one (their position
     is known).  Ties go to the lower index: lists are ascending and the test is strict.
     """
-    k = rows.shape[0]
-    nearest = np.full(k, -1, np.int64)
-    has = np.zeros(k, np.uint8)
-    for q in prange(k):
-        i = rows[q]
-        best = math.inf
-        for jj in range(nbr_start[i], nbr_start[i + 1]):
-            j = nbr[jj]
-            if j == i:
-                continue
-            if j >= n:
-                g = j - n
-                if g < ghost_owner.shape[0] and nonout[ghost_owner[g]] == 1:
-                    has[q] = 1
-                continue
-            if nonout[j] == 0:
-                continue
-            has[q] = 1
-            r2 = ((x[j, 0] - x[i, 0]) ** 2 + (x[j, 1] - x[i, 1]) ** 2
-                  + (x[j, 2] - x[i, 2]) ** 2)
-            if r2 < best:
-                best = r2
-                nearest[q] = j
-    return nearest, has
+    kernel = _nearest_parallel if rows.shape[0] >= PARALLEL_MIN_ROWS else _nearest_serial
+    return kernel(rows, x, nbr_start, nbr, n, ghost_owner, nonout)
