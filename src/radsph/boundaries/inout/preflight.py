@@ -53,7 +53,7 @@ def check(inout, state, nodes, tstop: float) -> list[str]:
         _, _, fluid_side, other_side = zones[c.index]
         if fluid_side == 0 and other_side > 0:
             warnings.append(
-                f"WARNING: /SPH/INOUT/{c.inout_id}: {other_side} particles of part {c.part_id} "
+                f"/SPH/INOUT/{c.inout_id}: {other_side} particles of part {c.part_id} "
                 f"lie within Dist behind the surface and none in front of it: its normal "
                 f"seems to point out of the fluid (it must point into the fluid; reverse the "
                 f"segment node order or swap M1 and M2)")
@@ -68,7 +68,7 @@ def check(inout, state, nodes, tstop: float) -> list[str]:
             both = np.intersect1d(ra[za], rb[zb]).size
             if both:
                 warnings.append(
-                    f"WARNING: the zones of /SPH/INOUT/{a.inout_id} and /SPH/INOUT/{b.inout_id} "
+                    f"the zones of /SPH/INOUT/{a.inout_id} and /SPH/INOUT/{b.inout_id} "
                     f"overlap ({both} particles in both at the start): /SPH/INOUT/{b.inout_id} "
                     f"wins there; zones must not overlap")
     inlets = [c for c in inout.conditions if c.Ityp == 1]
@@ -80,7 +80,7 @@ def check(inout, state, nodes, tstop: float) -> list[str]:
         have = int(state.reserve.count[p]) if state.reserve is not None else 0
         if need > have:
             ids = ", ".join(f"/SPH/INOUT/{c.inout_id}" for c in conds)
-            text = (f"WARNING: {ids} (inlet of part {conds[0].part_id}) needs about {need} "
+            text = (f"{ids} (inlet of part {conds[0].part_id}) needs about {need} "
                     f"reserve particles until Tstop = {tstop:.6g}, but the part's reserve "
                     f"holds {have}: add at least {need - have} to "
                     f"/SPH/RESERVE/{conds[0].part_id} or the run will stop when the reserve "
@@ -99,7 +99,7 @@ def check(inout, state, nodes, tstop: float) -> list[str]:
         bad = np.abs(c.areas - expected) > 0.2 * expected
         if np.any(bad):
             warnings.append(
-                f"WARNING: /SPH/INOUT/{c.inout_id}: {int(np.count_nonzero(bad))} of "
+                f"/SPH/INOUT/{c.inout_id}: {int(np.count_nonzero(bad))} of "
                 f"{c.areas.size} inlet segments have an area outside 20 % of "
                 f"mp/(rho dx) = {expected:.6g} (areas {c.areas.min():.6g} to "
                 f"{c.areas.max():.6g}, dx = {dx:.6g}): injected particles will be spaced "
@@ -110,11 +110,11 @@ def check(inout, state, nodes, tstop: float) -> list[str]:
             h = float(state.parts.h_new[c.part_index])
             if h > 0.0 and c.Dist < 2.0 * h:
                 warnings.append(
-                    f"WARNING: /SPH/INOUT/{c.inout_id}: Dist = {c.Dist:.6g} is below twice the "
+                    f"/SPH/INOUT/{c.inout_id}: Dist = {c.Dist:.6g} is below twice the "
                     f"smoothing length of part {c.part_id} (2h = {2.0 * h:.6g}); the zone "
                     f"should control particles over at least 2h")
         if c.Ityp == 3 and c.lc <= 0.0:
             warnings.append(
-                f"WARNING: /SPH/INOUT/{c.inout_id}: non-reflective frontier with lc = {c.lc:g}: "
+                f"/SPH/INOUT/{c.inout_id}: non-reflective frontier with lc = {c.lc:g}: "
                 f"the pressure is set to P_inf at once (give lc > 0)")
     return warnings
