@@ -150,3 +150,23 @@ def test_outlet_velocity_extrapolation_keeps_uniform_flow_and_blocks_inflow():
     inout.impose_velocity(state, 0.1, 1e-3, 1e-3)
     u = state.v[zone] + state.a[zone] * 1e-3
     assert np.allclose(u, [0.3, -0.2, 0.0])
+
+
+def test_ghost_of_an_interior_particle_keeps_a_zone_particle_alive():
+    """A zone particle whose only neighbour is the /SPHBCS ghost of an interior particle
+    still interacts with the interior; ghosts of switched-off particles leave the lists."""
+    from radsph.state import GhostSet, NeighbourLists
+
+    x = np.array([[0.1, 0.1, 0.2], [0.1, 0.1, 0.35], [0.1, 0.1, 0.40]])
+    model, state, nodes = _inlet_model([_outlet()], 0, x)
+    inout = InOutSet(model, state, nodes)
+    n = state.n   # 3 rows; ghosts 3 (owner 0) and 4 (owner 2)
+    state.ghosts = GhostSet(owner=np.array([0, 2]), plane=np.zeros(2, np.int32))
+    state.neighbours = NeighbourLists(nbr_start=np.array([0, 1, 2, 3]),
+                                      nbr=np.array([n + 1, n + 0, n + 1], np.int32))
+    inout.begin_cycle(state, nodes, 0.0, 0.0)
+    inout.after_neighbours(state, nodes, 0.1, 0.0)
+    assert state.active.tolist() == [1, 1, 0]     # row 2 only saw a ghost of an outgoing row
+    assert inout.nearest[1] == -1                 # a ghost cannot be the nearest particle
+    assert state.neighbours.nbr.tolist() == [n + 0]
+    assert state.neighbours.nbr_start.tolist() == [0, 0, 1, 1]
