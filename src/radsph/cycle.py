@@ -118,6 +118,7 @@ class Simulation:
         self.planes = SymmetryPlanes.from_sphbcs(model.sphbcs)
         self.backend = CpuBackend(self.state, model.sphglo, self.planes)
         self.inout = InOutSet(model, self.state, self.nodes)
+        model.warnings.extend(self.inout.warnings)
         self.gravities = build_gravities(model)
         self.fixed = build_fixed_directions(model)
         self.impvels = build_imposed_velocities(model)
