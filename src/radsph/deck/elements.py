@@ -8,6 +8,7 @@ from radsph.deck.builder import Builder
 from radsph.deck.lines import Block
 from radsph.deck.units import LENGTH, MASS, VOLUME
 from radsph.model import Reserve, ShellElements
+from radsph.resources import human, memory_shortfall
 
 RESERVE_ID0 = 1_000_000_000
 MAX_RESERVE = 10_000_000  # per /SPH/RESERVE
@@ -48,6 +49,15 @@ def read_reserve(block: Block, b: Builder) -> None:
     part_id = b.header_id(block, 2, "part_ID")
     c = block.card(0, ctx)
     np_ = c.int(1, 10, "Np")
+    # the memory estimate comes first: a count that cannot fit is refused before any row
+    # exists (create_reserve allocates them), whatever the MAX_RESERVE cap below
+    rows = len(b.sph_node) + sum(r.Np for r in b.model.reserves.values()) + max(np_, 0)
+    short = memory_shortfall(rows, b.model.sphglo.Nneigh) if np_ > 0 else None
+    if short is not None:
+        ctx.error(c.where(1, 10), block.keyword, f"not enough memory for {rows} particle rows "
+                  f"(estimated {human(short[0])}, available {human(short[1])})", "Np",
+                  str(np_), "a reserve that fits in the available memory")
+        return
     if not 0 <= np_ <= MAX_RESERVE:
         ctx.error(c.where(1, 10), block.keyword, "invalid number of particles", "Np",
                   str(np_), f"an integer from 0 to {MAX_RESERVE}")
@@ -69,6 +79,16 @@ def create_reserve(b: Builder) -> None:
         m.reserve_point = lo - 0.25 * (hi - lo)
     first = max(RESERVE_ID0, max(b.node_ids, default=0) + 1)
     total = sum(r.Np for r in m.reserves.values())
+    short = memory_shortfall(len(b.sph_node) + total, m.sphglo.Nneigh) if total else None
+    if short is not None:  # checked before the reserve rows are created
+        big = max(m.reserves.values(), key=lambda r: r.Np)
+        b.ctx.error(big.where, f"/SPH/RESERVE/{big.part_id}", "not enough memory for "
+                    f"{len(b.sph_node) + total} particle rows (estimated {human(short[0])}, "
+                    f"available {human(short[1])})", "Np", str(big.Np),
+                    "reserves that fit in the available memory")
+        for r in m.reserves.values():
+            r.Np = 0
+        total = 0
     b.reserve_ids = np.arange(first, first + total, dtype=np.int64)
     b.reserve_parts = [(pid, r.Np) for pid, r in m.reserves.items()]
     start = len(b.node_ids)
