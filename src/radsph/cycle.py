@@ -190,6 +190,7 @@ class Simulation:
         tic = self._timed("density", tic)
         be.material(s, dt1)
         io.after_material(s, t, dt1)
+        be.body_force = self._gravity_at(t)
         be.mirror_ghost_stress(s)
         tic = self._timed("material", tic)
         be.forces(s)
@@ -256,6 +257,13 @@ class Simulation:
         self.time = t + dt2
         self.cycle += 1
         self._timed("integration", tic)
+
+    def _gravity_at(self, t: float) -> np.ndarray:
+        """Sum of the /GRAV accelerations at time t [L T^-2] (for the wall ghosts)."""
+        g = np.zeros(3)
+        for grav in self.gravities:
+            g += grav.value(t) * grav.direction
+        return g
 
     def _kinematics(self, t, dt1, dt2, dt12) -> None:
         """Gravity, /BCS, /IMPVEL, /RWALL, in the Radioss order (walls spec 4.7)."""

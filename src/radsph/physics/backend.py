@@ -123,8 +123,12 @@ class CpuBackend:
         self.lneigh = int(_sphglo_get(sphglo, "Lneigh", 120))
         self.nneigh = max(int(_sphglo_get(sphglo, "Nneigh", 240)), 1)
         self.planes = planes if planes is not None else gh.SymmetryPlanes()
+        self.images = gh.build_images(self.planes)
+        # body-force acceleration (gravity) for the hydrostatic ghost pressure; set by
+        # the cycle each step (zero: plain mirror ghosts)
+        self.body_force = np.zeros(3)
         self.last_perm: np.ndarray | None = None
-        self._ghost_of = np.zeros((self.planes.n, 0), np.int64)
+        self._ghost_of = np.zeros((self.images.n, 0), np.int64)
         self._sorted = np.zeros(0, np.uint8)
         self._nbr_buf = np.zeros(0, np.int32)
         self._grstab = np.zeros((0, 6))
@@ -224,7 +228,8 @@ class CpuBackend:
         self.last_perm = perm
         keys = keys[perm]
         owner, plane, ghost_of = gh.select_ghost_owners(state.x, state.h, state.active,
-                                                        self.planes, self.alpha_sort)
+                                                        self.planes, self.alpha_sort,
+                                                        self.images)
         ng = owner.shape[0]
         state.ghosts = GhostSet(owner=owner, plane=plane, x=np.zeros((ng, 3)),
                                 v=np.zeros((ng, 3)), sig=np.zeros((ng, 6)),
@@ -249,9 +254,9 @@ class CpuBackend:
         """True neighbours every cycle, with the Lneigh h reduction (sec. 2.4)."""
         self._alloc(state.n)
         g = self._g(state)
-        p = self.planes
+        im = self.images
         if g.n:
-            gh.ghost_positions(state.x, g.owner, g.plane, p.origin, p.normal, g.x)
+            gh.ghost_positions(state.x, g.owner, g.plane, im.A, im.b, g.x)
         nb = state.neighbours
         if self._slot.shape[0] < nb.cand.shape[0]:
             self._slot = np.zeros(nb.cand.shape[0], np.int32)
@@ -272,9 +277,9 @@ class CpuBackend:
         g = self._g(state)
         if g.n == 0:
             return
-        p = self.planes
-        gh.ghost_positions(state.x, g.owner, g.plane, p.origin, p.normal, g.x)
-        gh.ghost_vectors(state.v, g.owner, g.plane, p.normal, p.tied, True, g.v)
+        im = self.images
+        gh.ghost_positions(state.x, g.owner, g.plane, im.A, im.b, g.x)
+        gh.ghost_vectors(state.v, g.owner, g.plane, im.T, g.v)
 
     # ------------------------------------------------------------------ physics
     def correction(self, state: ParticleState) -> None:
@@ -288,9 +293,9 @@ class CpuBackend:
                           state.dalpha, state.B)
         order_is_1(state.part, self.order_tab, self._has_b)
         if g.n:
-            p = self.planes
-            gh.ghost_vectors(state.dalpha, g.owner, g.plane, p.normal, p.tied, False, g.dalpha)
-            gh.ghost_matrices(state.B, g.owner, g.plane, p.normal, g.B)
+            im = self.images
+            gh.ghost_vectors(state.dalpha, g.owner, g.plane, im.A, g.dalpha)
+            gh.ghost_matrices(state.B, g.owner, g.plane, im.A, g.B)
 
     def density(self, state: ParticleState, dt1: float) -> None:
         """rho_old, velocity gradient, div v, |rot v|, mu_max and continuity rho (2.7)."""
@@ -315,8 +320,9 @@ class CpuBackend:
         """Ghost stress R sig R (SLIDE) or sig (TIED)."""
         g = self._g(state)
         if g.n:
-            p = self.planes
-            gh.ghost_stress(state.sig, g.owner, g.plane, p.normal, p.tied, g.sig)
+            gh.ghost_stress(state.sig, g.owner, g.plane, self.images.S, g.sig)
+            if np.any(self.body_force != 0.0):
+                gh.ghost_hydrostatic(g.sig, g.owner, g.x, state.x, state.rho, self.body_force)
 
     def forces(self, state: ParticleState) -> None:
         """state.a = SPH internal forces (2.9), viscous power in self.pvis."""
@@ -327,8 +333,7 @@ class CpuBackend:
             stab_tensor_kernel(state.sig, state.active, state.part, self.xi_tab, self.dpnear,
                                self._rstab, self._sstab)
             if g.n:
-                p = self.planes
-                gh.ghost_stress(self._rstab, g.owner, g.plane, p.normal, p.tied, self._grstab)
+                gh.ghost_stress(self._rstab, g.owner, g.plane, self.images.S, self._grstab)
         grstab = self._grstab if self._grstab.shape[0] == g.n else np.zeros((g.n, 6))
         switch_and_volume(state.mass, state.rho, state.divv, state.rotv, state.active,
                           self._vol, self._sw)
@@ -359,8 +364,7 @@ class CpuBackend:
         nb = state.neighbours
         self._fcopy[:] = state.a
         if g.n:
-            p = self.planes
-            gh.ghost_vectors(self._fcopy, g.owner, g.plane, p.normal, p.tied, True, g.a)
+            gh.ghost_vectors(self._fcopy, g.owner, g.plane, self.images.T, g.a)
         smoothing_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
                          state.rho, state.mass, state.alpha, state.active, state.part,
                          self.order_tab, self.acs_tab, self._fcopy, g.a, dt12, state.a)

@@ -4,8 +4,9 @@ Plane ``k``: origin ``O_k``, unit normal ``n_k`` pointing into the fluid; signed
 ``d_i = (x_i - O_k) . n_k``; reflection ``R = I - 2 n n^T``.
 
 * Selection, at each re-sort (1.4): an active particle ``i`` owns a ghost of plane ``k``
-  when ``d_i <= sqrt(1 + alpha) (h_i + h_max)``.  Ghosts are numbered plane by plane, owners
-  ascending; ghost ``g`` has the extended index ``N + g``.
+  when ``d_i <= sqrt(1 + alpha) (h_i + h_max)``; near two or three non-parallel planes it
+  also owns the edge and corner images (``Images``).  Ghosts are numbered image by image,
+  owners ascending; ghost ``g`` has the extended index ``N + g``.
 * Kinematics, every cycle (1.4): ``x' = x - 2 d n``; ``v' = R v`` (SLIDE) or ``-v`` (TIED).
 * Mirrored quantities (1.5): stress ``R sig R`` (SLIDE) or ``sig`` (TIED); ``grad alpha``
   -> ``R grad alpha``; order-1 matrix ``B`` -> ``R B R`` (decisions.md defect 6, the source
@@ -103,86 +104,194 @@ def mirror_mat_into(b, n, out):
                                + 4.0 * c * n[a] * n[bb])
 
 
+# --------------------------------------------------------------------------- images
+
+
+@dataclass
+class Images:
+    """The mirror images of the fluid across the planes and their intersections.
+
+    Image ``m`` is the composition of the reflections across the planes ``members[m]``
+    (one plane; two non-parallel planes: the image across an edge; three: across a
+    corner).  With ``R_k = I - 2 n_k n_k^T`` and ``b_k = 2 (O_k . n_k) n_k`` applied in
+    order, a point maps to ``A x + b``; a velocity or force to ``T v`` (factor ``R_k``
+    for SLIDE, ``-I`` for TIED); a stress to ``S sig S^T`` (``R_k`` for SLIDE, ``I`` for
+    TIED); ``grad alpha`` to ``A g`` and the order-1 matrix to ``A B A^T``.
+    The edge and corner images complete the kernel support of particles near two or
+    three walls, which single-plane ghosts leave empty (beyond Radioss, decisions.md 9).
+    """
+
+    members: np.ndarray  # (M, 3) plane indices, -1 padded
+    A: np.ndarray        # (M, 3, 3)
+    b: np.ndarray        # (M, 3)
+    T: np.ndarray        # (M, 3, 3)
+    S: np.ndarray        # (M, 3, 3)
+
+    @property
+    def n(self) -> int:
+        return int(self.members.shape[0])
+
+
+def build_images(planes: SymmetryPlanes, parallel_tol: float = 1e-6) -> Images:
+    """Single, edge and corner images of a set of planes (pairwise non-parallel only)."""
+    kp = planes.n
+    combos: list[tuple[int, ...]] = [(k,) for k in range(kp)]
+    nn = planes.normal
+
+    def independent(c):
+        return all(abs(abs(float(nn[i] @ nn[j])) - 1.0) > parallel_tol
+                   for a, i in enumerate(c) for j in c[a + 1:])
+
+    for i in range(kp):
+        for j in range(i + 1, kp):
+            if independent((i, j)):
+                combos.append((i, j))
+    for i in range(kp):
+        for j in range(i + 1, kp):
+            for k in range(j + 1, kp):
+                if independent((i, j, k)):
+                    combos.append((i, j, k))
+    m = len(combos)
+    members = np.full((m, 3), -1, np.int64)
+    A = np.zeros((m, 3, 3))
+    b = np.zeros((m, 3))
+    T = np.zeros((m, 3, 3))
+    S = np.zeros((m, 3, 3))
+    eye = np.eye(3)
+    for c, combo in enumerate(combos):
+        a_mat, b_vec, t_mat, s_mat = eye.copy(), np.zeros(3), eye.copy(), eye.copy()
+        for slot, k in enumerate(combo):
+            members[c, slot] = k
+            n = nn[k]
+            r = eye - 2.0 * np.outer(n, n)
+            a_mat = r @ a_mat
+            b_vec = r @ b_vec + 2.0 * float(planes.origin[k] @ n) * n
+            t_mat = (-eye if planes.tied[k] else r) @ t_mat
+            s_mat = (eye if planes.tied[k] else r) @ s_mat
+        A[c], b[c], T[c], S[c] = a_mat, b_vec, t_mat, s_mat
+    return Images(members, A, b, T, S)
+
+
 # --------------------------------------------------------------------------- selection
 
 
-def select_ghost_owners(x, h, active, planes: SymmetryPlanes, alpha: float):
-    """Owners and planes of the ghosts, and ``ghost_of[k, i]`` (extended index or -1).
+def select_ghost_owners(x, h, active, planes: SymmetryPlanes, alpha: float,
+                        images: Images | None = None):
+    """Owners and images of the ghosts, and ``ghost_of[m, i]`` (extended index or -1).
 
-    ``d_i <= sqrt(1 + alpha) (h_i + h_max)`` over active rows (radioss_walls_outputs.md 1.4).
+    Particle ``i`` has an image ``m`` when ``d_i <= sqrt(1 + alpha) (h_i + h_max)`` for
+    every plane of that image (radioss_walls_outputs.md 1.4 for one plane).
     """
+    images = build_images(planes) if images is None else images
     n = x.shape[0]
-    kp = planes.n
-    ghost_of = np.full((kp, n), -1, np.int64)
+    ghost_of = np.full((images.n, n), -1, np.int64)
     act = np.flatnonzero(active == 1)
-    if kp == 0 or act.size == 0:
+    if images.n == 0 or act.size == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int32), ghost_of
     hmax = float(h[act].max())
     fac = np.sqrt(1.0 + alpha)
+    near = np.empty((planes.n, act.size), bool)
+    for k in range(planes.n):   # loop over planes (K is small), vectorised over particles
+        d = (x[act] - planes.origin[k]) @ planes.normal[k]
+        near[k] = d <= fac * (h[act] + hmax)
     owners = []
     kinds = []
-    for k in range(kp):   # loop over planes (K is small), vectorised over particles
-        d = (x[act] - planes.origin[k]) @ planes.normal[k]
-        sel = act[d <= fac * (h[act] + hmax)]
-        owners.append(sel)
-        kinds.append(np.full(sel.size, k, np.int32))
+    for m in range(images.n):
+        sel = np.ones(act.size, bool)
+        for k in images.members[m]:
+            if k >= 0:
+                sel &= near[k]
+        owners.append(act[sel])
+        kinds.append(np.full(int(sel.sum()), m, np.int32))
     owner = np.concatenate(owners).astype(np.int64)
-    plane = np.concatenate(kinds)
-    ghost_of[plane, owner] = n + np.arange(owner.size, dtype=np.int64)
-    return owner, plane, ghost_of
+    image = np.concatenate(kinds)
+    ghost_of[image, owner] = n + np.arange(owner.size, dtype=np.int64)
+    return owner, image, ghost_of
 
 
 # --------------------------------------------------------------------------- per-cycle kernels
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def ghost_positions(x, owner, plane, origin, normal, gx):
-    """``x'_g = x_o - 2 d_o n`` (every cycle)."""
+def ghost_positions(x, owner, image, A, b, gx):
+    """``x'_g = A x_o + b`` (every cycle)."""
     for g in prange(owner.shape[0]):
         o = owner[g]
-        k = plane[g]
-        d = ((x[o, 0] - origin[k, 0]) * normal[k, 0] + (x[o, 1] - origin[k, 1]) * normal[k, 1]
-             + (x[o, 2] - origin[k, 2]) * normal[k, 2])
+        m = image[g]
         for a in range(3):
-            gx[g, a] = x[o, a] - 2.0 * d * normal[k, a]
+            gx[g, a] = (A[m, a, 0] * x[o, 0] + A[m, a, 1] * x[o, 1] + A[m, a, 2] * x[o, 2]
+                        + b[m, a])
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def ghost_vectors(vec, owner, plane, normal, tied, flip_tied, gvec):
-    """Mirror a vector field: ``R u`` (SLIDE, or TIED when ``flip_tied`` is False), ``-u``
-    (TIED with ``flip_tied``).  Velocity and force: ``flip_tied=True``; grad alpha: False."""
+def ghost_vectors(vec, owner, image, M, gvec):
+    """``u'_g = M u_o``: ``M = T`` for velocities and forces, ``A`` for grad alpha."""
     for g in prange(owner.shape[0]):
         o = owner[g]
-        k = plane[g]
-        if tied[k] and flip_tied:
+        m = image[g]
+        for a in range(3):
+            gvec[g, a] = M[m, a, 0] * vec[o, 0] + M[m, a, 1] * vec[o, 1] + M[m, a, 2] * vec[o, 2]
+
+
+@njit(cache=True, inline="always")
+def _voigt(s, a, b):
+    if a == b:
+        return s[a]
+    if a + b == 1:
+        return s[3]
+    if a + b == 3:
+        return s[4]
+    return s[5]
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def ghost_stress(sig, owner, image, S, gsig):
+    """Ghost stress ``S sig S^T`` (SLIDE factors R, TIED factors I)."""
+    ia = (0, 1, 2, 0, 1, 0)
+    ib = (0, 1, 2, 1, 2, 2)
+    for g in prange(owner.shape[0]):
+        o = owner[g]
+        m = image[g]
+        for c in range(6):
+            p = ia[c]
+            q = ib[c]
+            acc = 0.0
             for a in range(3):
-                gvec[g, a] = -vec[o, a]
-        else:
-            r0, r1, r2 = mirror_vec(vec[o, 0], vec[o, 1], vec[o, 2],
-                                    normal[k, 0], normal[k, 1], normal[k, 2])
-            gvec[g, 0] = r0
-            gvec[g, 1] = r1
-            gvec[g, 2] = r2
+                for bb in range(3):
+                    acc += S[m, p, a] * _voigt(sig[o], a, bb) * S[m, q, bb]
+            gsig[g, c] = acc
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def ghost_stress(sig, owner, plane, normal, tied, gsig):
-    """Ghost stress: ``R sig R`` (SLIDE), ``sig`` (TIED)."""
+def ghost_hydrostatic(gsig, owner, gx, x, rho, body_force):
+    """Add the hydrostatic pressure difference to the ghost stress.
+
+    p_ghost = p_owner + rho_owner g . (x_ghost - x_owner), i.e. sig_kk -= that difference,
+    with ``g`` the body-force acceleration [L T^-2].  Without it a mirror ghost carries its
+    owner's pressure, so the pressure gradient vanishes at the wall and the first layer
+    of fluid under gravity sits on a pressure a few percent too high (beyond Radioss).
+    """
     for g in prange(owner.shape[0]):
         o = owner[g]
-        k = plane[g]
-        if tied[k]:
-            for a in range(6):
-                gsig[g, a] = sig[o, a]
-        else:
-            mirror_sym_into(sig[o], normal[k], gsig[g])
+        dp = rho[o] * (body_force[0] * (gx[g, 0] - x[o, 0]) + body_force[1] * (gx[g, 1] - x[o, 1])
+                       + body_force[2] * (gx[g, 2] - x[o, 2]))
+        for a in range(3):
+            gsig[g, a] -= dp
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def ghost_matrices(bmat, owner, plane, normal, gb):
-    """Ghost order-1 matrix ``R B R`` (decisions.md defect 6)."""
+def ghost_matrices(bmat, owner, image, A, gb):
+    """Ghost order-1 matrix ``A B A^T`` (row-major; decisions.md defect 6)."""
     for g in prange(owner.shape[0]):
-        mirror_mat_into(bmat[owner[g]], normal[plane[g]], gb[g])
+        o = owner[g]
+        m = image[g]
+        for p in range(3):
+            for q in range(3):
+                acc = 0.0
+                for a in range(3):
+                    for bb in range(3):
+                        acc += A[m, p, a] * bmat[o, 3 * a + bb] * A[m, q, bb]
+                gb[g, 3 * p + q] = acc
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
