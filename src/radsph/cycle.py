@@ -348,7 +348,15 @@ class Simulation:
                 if every and self.cycle % every == 0:
                     write_checkpoint(self, ckpt)
         except SolverStop as stop:
+            # every stop is raised inside the cycle from t^n: the place is the simulation's
+            stop.cycle, stop.time = self.cycle, self.time
             status, reason = EXIT_SOLVER_STOP, str(stop)
+            if self.outputs is not None and not self._outputs_started:
+                try:  # a stop in the first cycle: still write the t = 0 outputs
+                    self.outputs.start(self)
+                    self._outputs_started = True
+                except Exception as exc:  # never hide the stop behind an output error
+                    reason += f"\n  (outputs at t = 0 not written: {exc!r})"
         except KeyboardInterrupt:
             write_checkpoint(self, ckpt)
             status, reason = 130, f"INTERRUPTED: checkpoint written to {ckpt}"
