@@ -318,6 +318,8 @@ class Simulation:
         act = s.active == 1
         for name in ("x", "v", "a", "rho", "h", "eint", "sig"):
             arr = getattr(s, name)[act]
+            if arr.shape[0] == 0:
+                return
             bad = ~np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1)
             if np.any(bad):
                 ids = s.node_id[act][bad][:10]
