@@ -21,7 +21,7 @@ STATE_FIELDS = ("x", "v", "rho", "sig", "eint", "h", "active")
 def channel_deck(folder: Path, name: str = "chan", tstop: float | None = None,
                  dtmin: float | None = None, reserve: int | None = None,
                  rfile: int | None = None, engine_extra: str = "") -> Path:
-    """The example channel deck (64 particles, inlet, outlet, section) with edits."""
+    """The example channel deck (96 particles, inlet, outlet, section) with edits."""
     folder.mkdir(parents=True, exist_ok=True)
     starter = (DECKS / "channel_0000.rad").read_text()
     engine = (DECKS / "channel_0001.rad").read_text()

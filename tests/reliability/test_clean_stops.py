@@ -75,7 +75,7 @@ def test_time_step_below_dtmin_stops_cleanly(tmp_path):
     assert int(m["cycle"]) == 0 and float(m["time"]) == 0.0
     assert "LESS OR EQUAL DTMIN" in m["reason"]
     pid = re.search(r"SPH PARTICLE ID=(\d+)", m["reason"])
-    assert pid and 1 <= int(pid[1]) <= 64
+    assert pid and 1 <= int(pid[1]) <= 96
     _check_outputs(tmp_path / "out", reason_words=["DTMIN"])
 
 
