@@ -145,3 +145,23 @@ def test_numba_kernels_match_numpy_reference(order):
         scale = max(np.abs(ref).max(), 1e-300)
         assert np.max(np.abs(got - ref)) <= 1e-12 * scale, k
     assert np.max(np.abs(st.a - F_ref)) <= 1e-12 * np.abs(F_ref).max()
+
+
+def test_neighbour_deactivated_after_classification_is_ignored():
+    """An outlet may deactivate a particle between classify and correction: the kernels then
+    skip it, exactly as if the classification had not listed it."""
+    results = []
+    for reclassify in (False, True):
+        st, be = _cloud(order=0)
+        be.resort(st)
+        be.classify(st)
+        st.active[[5, 77, 140]] = 0
+        if reclassify:
+            be.classify(st)
+        be.correction(st)
+        be.density(st, 1e-4)
+        be.material(st, 1e-4)
+        be.forces(st)
+        results.append((st.alpha.copy(), st.rho.copy(), st.a.copy()))
+    for a, b in zip(*results, strict=True):
+        assert np.array_equal(a, b)

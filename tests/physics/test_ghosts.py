@@ -97,3 +97,31 @@ def test_crossed_particle_rebounds(ilev):
     assert st.x[i, 2] == pytest.approx(0.01)
     assert np.array_equal(st.v[i], [1.0, 0.0, 2.0])
     assert st.sig[i, 5] == -7.0
+
+
+def test_hydrostatic_state_in_a_box_of_planes_is_balanced():
+    """A column at its hydrostatic pressure between five SLIDE planes: the pressure force
+    balances the weight in the interior (Order 0).  The first layer gets half the support
+    force, a property of mirror ghosts (the ghost carries the particle's own pressure)."""
+    dx, nx, nz, g, K = 0.01, 6, 20, 9.81, 2e5
+    L, H = nx * dx, nz * dx
+    x = lattice(nx, nx, nz, dx)
+    st = make_state(x, 1.1225 * dx, dx=dx, order=0, eos=(0, K, 0, 0, 0, 0, 0, 0, 0))
+    planes = SymmetryPlanes(origin=[[0, 0, 0], [0, 0, 0], [L, 0, 0], [0, 0, 0], [0, L, 0]],
+                            normal=[[0, 0, 1], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]],
+                            tied=[False] * 5, ilev=[1] * 5)
+    p = 1000 * g * (H - x[:, 2])
+    st.rho[:] = 1000 * (1 + p / K)
+    st.sig[:, :3] = -p[:, None]
+    be = CpuBackend(st, None, planes)
+    be.resort(st)
+    be.classify(st)
+    be.correction(st)
+    be.mirror_ghost_stress(st)
+    be.forces(st)
+    support = st.a[:, 2] / (st.mass * g)
+    layer = np.rint(st.x[:, 2] / dx - 0.5).astype(int)
+    assert np.all(np.abs(st.a[:, :2]) < 1e-9 * np.abs(st.a[:, 2]).max())   # no side force
+    inner = (layer >= 1) & (layer <= nz - 3)
+    assert np.all(np.abs(support[inner] - 1.0) < 0.035)
+    assert np.allclose(support[layer == 0], 0.48, atol=0.02)
