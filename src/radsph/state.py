@@ -127,7 +127,11 @@ class NeighbourLists:
 
 @dataclass
 class GhostSet:
-    """Ghost particles of /SPHBCS planes: owner row, plane index, and their state.
+    """Ghost particles of /SPHBCS planes: owner row, image index, and their state.
+
+    ``plane[g]`` is the index of the mirror image in ``CpuBackend.images``
+    (``physics.ghosts.Images``: one plane, or the edge/corner image of two or three
+    planes, listed in ``images.members``).
 
     Ghost ``g`` has the extended index ``N + g``.  Scalars (m, h, rho, rho_old, c, div v,
     |rot v|, alpha) are the owner's and are read through ``owner``; the mirrored
