@@ -125,3 +125,45 @@ def test_hydrostatic_state_in_a_box_of_planes_is_balanced():
     inner = (layer >= 1) & (layer <= nz - 3)
     assert np.all(np.abs(support[inner] - 1.0) < 0.035)
     assert np.allclose(support[layer == 0], 0.48, atol=0.02)
+
+
+@pytest.mark.parametrize("order", [0, 1])
+def test_corner_of_three_planes_equals_the_full_cloud(order):
+    """An octant with three SLIDE planes (single, edge and corner images) reproduces the
+    cloud made of the octant and its seven mirror images."""
+    dx = 0.1
+    octant = lattice(4, 4, 4, dx)
+    octant += np.random.default_rng(5).uniform(-0.2 * dx, 0.2 * dx, octant.shape)
+    signs = np.array([[sx, sy, sz] for sx in (1, -1) for sy in (1, -1) for sz in (1, -1)])
+    full = np.concatenate([octant * s for s in signs])
+    ids = np.arange(1, full.shape[0] + 1)
+    planes = SymmetryPlanes(origin=np.zeros((3, 3)), normal=np.eye(3), tied=[False] * 3,
+                            ilev=[1] * 3)
+    out = []
+    for x, idx, pl in ((full, ids, None), (octant, ids[:octant.shape[0]], planes)):
+        st = make_state(x, 1.3 * dx, dx=dx, order=order, qa=2.0, qb=1.0, nu=1e-2,
+                        eos=(0.0, 2.2e6, 0, 0, 0, 0, 0, 0, 0))
+        st.node_id[:] = idx
+        X, Y, Z = x.T
+        # each component odd in its own coordinate, even in the others
+        st.v[:] = np.stack([0.3 * X + 0.5 * X * Z**2, -0.2 * Y + 0.1 * Y * X**2,
+                            -0.7 * Z + 0.3 * Z * X**2 * Y**2], axis=1)
+        st.c[:] = 40.0
+        be = CpuBackend(st, None, pl)
+        be.resort(st)
+        be.classify(st)
+        be.update_ghosts(st)
+        be.correction(st)
+        be.density(st, 1e-4)
+        be.material(st, 1e-4)
+        be.mirror_ghost_stress(st)
+        be.forces(st)
+        out.append(st)
+    full_st, oct_st = out
+    row = {int(k): i for i, k in enumerate(full_st.node_id)}
+    fr = np.array([row[int(k)] for k in oct_st.node_id])
+    for name in ("alpha", "dalpha", "B", "divv", "rho", "grad_v", "rotv", "sig", "a"):
+        a = getattr(oct_st, name)
+        b = getattr(full_st, name)[fr]
+        scale = max(np.abs(b).max(), 1e-300)
+        assert np.max(np.abs(a - b)) <= 1e-11 * scale, name
