@@ -19,6 +19,7 @@ Call order within a cycle (radioss_sph_inout.md 2.3, radioss_walls_outputs.md 0)
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -40,6 +41,11 @@ from .neighbours import (
 from .smoothing import smoothing_kernel
 from .smoothing_length import h_update_kernel
 from .timestep import argmin_serial, dt_kernel
+
+# Rows per dynamically scheduled chunk of the parallel loops: reserve rows sit at the end
+# after a re-sort, so static halves would leave one thread idle.  Results do not depend on
+# the scheduling (one writer per row).
+CHUNK = 256
 
 
 @njit(cache=True)
@@ -261,14 +267,17 @@ class CpuBackend:
         if self._slot.shape[0] < nb.cand.shape[0]:
             self._slot = np.zeros(nb.cand.shape[0], np.int32)
         args = (nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner)
-        classify_pass(*args, self.lneigh, self._slot, self._count, self._hred, self.dpnear)
+        with numba.parallel_chunksize(CHUNK):
+            classify_pass(*args, self.lneigh, self._slot, self._count, self._hred, self.dpnear)
         if np.any(self._hred < state.h):
             state.h[:] = self._hred
-            classify_pass(*args, 0, self._slot, self._count, self._hred, self.dpnear)
+            with numba.parallel_chunksize(CHUNK):
+                classify_pass(*args, 0, self._slot, self._count, self._hred, self.dpnear)
         start = self._nbr_start
         np.cumsum(self._count, out=start[1:])
         nbr = self._nbr_buf[:int(start[-1])]
-        compact(self._slot, nb.cand_start, start, nbr)
+        with numba.parallel_chunksize(CHUNK):
+            compact(self._slot, nb.cand_start, start, nbr)
         nb.nbr_start = start
         nb.nbr = nbr
 
@@ -287,11 +296,14 @@ class CpuBackend:
         g = self._g(state)
         nb = state.neighbours
         self._alloc(state.n)
-        volume(state.mass, state.rho, state.active, self._vol)
-        correction_kernel(nb.nbr_start, nb.nbr, state.x, g.x, g.owner, state.h, self._vol,
-                          state.active, state.part, self.order_tab, state.alpha,
-                          state.dalpha, state.B)
-        order_is_1(state.part, self.order_tab, self._has_b)
+        with numba.parallel_chunksize(CHUNK):
+            volume(state.mass, state.rho, state.active, self._vol)
+        with numba.parallel_chunksize(CHUNK):
+            correction_kernel(nb.nbr_start, nb.nbr, state.x, g.x, g.owner, state.h, self._vol,
+                              state.active, state.part, self.order_tab, state.alpha,
+                              state.dalpha, state.B)
+        with numba.parallel_chunksize(CHUNK):
+            order_is_1(state.part, self.order_tab, self._has_b)
         if g.n:
             im = self.images
             gh.ghost_vectors(state.dalpha, g.owner, g.plane, im.A, g.dalpha)
@@ -303,18 +315,21 @@ class CpuBackend:
         nb = state.neighbours
         self._alloc(state.n)
         state.rho_old[:] = state.rho
-        volume(state.mass, state.rho_old, state.active, self._vol)
-        density_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
-                       state.rho_old, self._vol, state.active, state.alpha, state.dalpha,
-                       state.B, float(dt1), state.grad_v, state.divv, state.rotv, state.mumax,
-                       state.rho)
+        with numba.parallel_chunksize(CHUNK):
+            volume(state.mass, state.rho_old, state.active, self._vol)
+        with numba.parallel_chunksize(CHUNK):
+            density_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
+                           state.rho_old, self._vol, state.active, state.alpha, state.dalpha,
+                           state.B, float(dt1), state.grad_v, state.divv, state.rotv, state.mumax,
+                           state.rho)
 
     def material(self, state: ParticleState, dt1: float) -> None:
         """Stress, energy-implicit EOS, eint and sound speed (2.8)."""
-        material_kernel(state.active, state.part, self.mat_of_part, self.law, self.rho_ref,
-                        self.nu_visc, self.pmin, self.eos, self.shear, self.yield_a, state.rho,
-                        state.rho_old, state.vol0, state.grad_v, float(dt1), state.sig,
-                        state.eint, state.c)
+        with numba.parallel_chunksize(CHUNK):
+            material_kernel(state.active, state.part, self.mat_of_part, self.law, self.rho_ref,
+                            self.nu_visc, self.pmin, self.eos, self.shear, self.yield_a, state.rho,
+                            state.rho_old, state.vol0, state.grad_v, float(dt1), state.sig,
+                            state.eint, state.c)
 
     def mirror_ghost_stress(self, state: ParticleState) -> None:
         """Ghost stress R sig R (SLIDE) or sig (TIED)."""
@@ -330,24 +345,28 @@ class CpuBackend:
         g = self._g(state)
         nb = state.neighbours
         if self.use_stab:
-            stab_tensor_kernel(state.sig, state.active, state.part, self.xi_tab, self.dpnear,
-                               self._rstab, self._sstab)
+            with numba.parallel_chunksize(CHUNK):
+                stab_tensor_kernel(state.sig, state.active, state.part, self.xi_tab, self.dpnear,
+                                   self._rstab, self._sstab)
             if g.n:
                 gh.ghost_stress(self._rstab, g.owner, g.plane, self.images.S, self._grstab)
         grstab = self._grstab if self._grstab.shape[0] == g.n else np.zeros((g.n, 6))
-        switch_and_volume(state.mass, state.rho, state.divv, state.rotv, state.active,
-                          self._vol, self._sw)
-        forces_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
-                      state.rho, state.mass, self._vol, self._sw, state.c, state.alpha,
-                      state.dalpha, state.B, self._has_b, state.sig, g.dalpha, g.B, g.sig,
-                      state.part, self.qa_tab, self.qb_tab, state.active, self.use_stab,
-                      self._rstab, grstab, self._sstab, state.a, self.pvis)
+        with numba.parallel_chunksize(CHUNK):
+            switch_and_volume(state.mass, state.rho, state.divv, state.rotv, state.active,
+                              self._vol, self._sw)
+        with numba.parallel_chunksize(CHUNK):
+            forces_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
+                          state.rho, state.mass, self._vol, self._sw, state.c, state.alpha,
+                          state.dalpha, state.B, self._has_b, state.sig, g.dalpha, g.B, g.sig,
+                          state.part, self.qa_tab, self.qb_tab, state.active, self.use_stab,
+                          self._rstab, grstab, self._sstab, state.a, self.pvis)
 
     def smoothing_length(self, state: ParticleState, dt1: float) -> None:
         """h <- h (1 + div v DT1 k), h_1D = 3 bounds (2.11)."""
         self._alloc(state.n)
-        h_update_kernel(state.active, state.part, self.h_dil, self.h_1d, self.hmin, self.hmax,
-                        state.h0, state.divv, float(dt1), state.h, self._flag)
+        with numba.parallel_chunksize(CHUNK):
+            h_update_kernel(state.active, state.part, self.h_dil, self.h_1d, self.hmin, self.hmax,
+                            state.h0, state.divv, float(dt1), state.h, self._flag)
         bad = np.flatnonzero(self._flag)
         if bad.size:
             i = int(bad[0])
@@ -357,7 +376,8 @@ class CpuBackend:
     def conservative_smoothing(self, state: ParticleState, dt12: float) -> None:
         """Book the viscous work, then the conservative smoothing of the forces (2.10)."""
         dt12 = float(dt12)
-        _book_work(state.wfvis, self.pvis, state.active, dt12)
+        with numba.parallel_chunksize(CHUNK):
+            _book_work(state.wfvis, self.pvis, state.active, dt12)
         if not self.use_cs or dt12 <= 0.0:
             return
         g = self._g(state)
@@ -365,16 +385,18 @@ class CpuBackend:
         self._fcopy[:] = state.a
         if g.n:
             gh.ghost_vectors(self._fcopy, g.owner, g.plane, self.images.T, g.a)
-        smoothing_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
-                         state.rho, state.mass, state.alpha, state.active, state.part,
-                         self.order_tab, self.acs_tab, self._fcopy, g.a, dt12, state.a)
+        with numba.parallel_chunksize(CHUNK):
+            smoothing_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
+                             state.rho, state.mass, state.alpha, state.active, state.part,
+                             self.order_tab, self.acs_tab, self._fcopy, g.a, dt12, state.a)
 
     def time_step(self, state: ParticleState, dtfac) -> tuple[float, int]:
         """Per-particle dt (2.12), minimum and its row (-1 if no active row)."""
         self._alloc(state.n)
         fac = np.broadcast_to(np.asarray(dtfac, float), self.qa_tab.shape).copy()
-        dt_kernel(state.active, state.part, self.mat_of_part, self.nu_visc, self.qa_tab,
-                  self.qb_tab, fac, state.h, state.c, state.mumax, self.dt_particle)
+        with numba.parallel_chunksize(CHUNK):
+            dt_kernel(state.active, state.part, self.mat_of_part, self.nu_visc, self.qa_tab,
+                      self.qb_tab, fac, state.h, state.c, state.mumax, self.dt_particle)
         dt, row = argmin_serial(self.dt_particle)
         return float(dt), int(row)
 
