@@ -27,11 +27,23 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
+def _rss_now_kb() -> int:
+    """Current resident set size [kB] (the baseline: interpreter, Numba, the deck)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    except OSError:
+        pass
+    return 0
+
+
 def bench_one(path: Path, steps: int, warmup: int) -> dict:
     from radsph.cycle import Simulation
     from radsph.deck import read_deck
 
     model = read_deck(path)
+    rss0 = _rss_now_kb()
     t0 = time.perf_counter()
     sim = Simulation(model, write_outputs=False)
     for _ in range(warmup):
@@ -44,7 +56,7 @@ def bench_one(path: Path, steps: int, warmup: int) -> dict:
         sim.step()
     wall = time.perf_counter() - t1
     n = 0.5 * (n0 + sim.accounting.n_active)
-    peak_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # kB on Linux
+    peak_kb = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0, 0)  # kB, Linux
     return dict(deck=path.name, particles=int(n), steps=steps, wall=wall,
                 psps=n * steps / wall, warmup=t_warm, timers=dict(sim.timers),
                 bytes_per_particle=peak_kb * 1024 / max(n, 1))
@@ -58,7 +70,8 @@ def report(r: dict, out=sys.stdout) -> None:
     for name, sec in sorted(r["timers"].items(), key=lambda kv: -kv[1]):
         print(f"    {name:<12} {sec / r['steps'] * 1e3:9.2f} ms/step  {100 * sec / total:5.1f} %",
               file=out)
-    print(f"    peak memory (process RSS) {r['bytes_per_particle']:.0f} B/particle", file=out)
+    print(f"    peak memory of the simulation (RSS growth) {r['bytes_per_particle']:.0f} "
+          "B/particle", file=out)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -31,6 +31,14 @@ import numpy as np
 
 from radsph.errors import EXIT_INTERNAL, EXIT_OK, EXIT_SOLVER_STOP, SolverStop
 from radsph.model import Model
+from radsph.physics.integration import (
+    acceleration_from_force,
+    first_non_finite,
+    kinetic_energy_mid,
+    leapfrog,
+    non_finite_rows,
+    power_of,
+)
 from radsph.state import NodeState, ParticleState
 
 
@@ -128,6 +136,9 @@ class Simulation:
         self.shell_dt = shell_time_step(
             model, self.nodes.x, exclude=deactivated_shells(model, self.rbodies))
         self.walls = Walls(self.rwalls, self.contacts, self.rbodies)
+        # nodes that are not particles move only when something drives them
+        self.nodes_move = bool(self.impvels or self.rbodies or self.contacts
+                               or np.any(self.nodes.v != 0.0))
         for item in self.contacts + self.rbodies:
             model.warnings.extend(getattr(item, "warnings", []))
         self.time = 0.0
@@ -220,9 +231,7 @@ class Simulation:
                              f" FOR SPH PARTICLE ID={self.dt_id}", t, self.cycle)
         dt12 = 0.5 * (dt1 + dt2)
         be.conservative_smoothing(s, dt12)
-        act = s.active == 1
-        s.a[act] /= s.mass[act, None]
-        s.a[~act] = 0.0
+        acceleration_from_force(s.a, s.mass, s.active)
         massive = nodes.mass > 0
         nodes.a[massive] /= nodes.mass[massive, None]
         nodes.a[~massive] = 0.0
@@ -245,14 +254,13 @@ class Simulation:
         tic = self._timed("output", tic)
 
         # integration
-        s.v[act] += s.a[act] * dt12
-        s.x[act] += s.v[act] * dt2
-        moving = nodes.particle_row < 0
-        nodes.v[moving] += nodes.a[moving] * dt12
-        nodes.x[moving] += nodes.v[moving] * dt2
-        if self.gravities:
-            self.work_loads += float(np.sum(
-                s.mass[act] * (s.v[act] @ self._gravity_now) * dt2))
+        leapfrog(s.x, s.v, s.a, s.active, dt12, dt2)
+        if self.nodes_move:
+            moving = nodes.particle_row < 0
+            nodes.v[moving] += nodes.a[moving] * dt12
+            nodes.x[moving] += nodes.v[moving] * dt2
+        if self.gravities:  # gravity work over the step, with v^{n+1/2}
+            self.work_loads += power_of(s.v, s.mass, s.active, self._gravity_now) * dt2
         self.dt1 = dt2
         self.time = t + dt2
         self.cycle += 1
@@ -290,11 +298,9 @@ class Simulation:
 
     def _balance(self, dt1: float) -> None:
         s = self.state
-        act = s.active == 1
         e = self.energy
         e.internal = self.backend.internal_energy(s)
-        vmid = s.v[act] + 0.5 * dt1 * s.a[act]
-        e.kinetic = 0.5 * float(np.sum(s.mass[act] * np.sum(vmid * vmid, axis=1)))
+        e.kinetic = kinetic_energy_mid(s.v, s.a, s.mass, s.active, dt1)
         e.external_work = self.work_loads + self.inout.external_work
         e.total = e.internal + e.kinetic
         if self.cycle == 0:
@@ -314,17 +320,18 @@ class Simulation:
         self._check_finite()
 
     def _check_finite(self) -> None:
+        """Stop on NaN or infinity in any state array of an active particle."""
         s = self.state
-        act = s.active == 1
         for name in ("x", "v", "a", "rho", "h", "eint", "sig"):
-            arr = getattr(s, name)[act]
-            if arr.shape[0] == 0:
-                return
-            bad = ~np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1)
-            if np.any(bad):
-                ids = s.node_id[act][bad][:10]
-                raise SolverStop(f"NaN or infinity in '{name}'", self.time, self.cycle,
-                                 [f"particle IDs: {', '.join(str(int(i)) for i in ids)}"])
+            arr = getattr(s, name)
+            arr2d = arr.reshape(arr.shape[0], -1)
+            if first_non_finite(arr2d, s.active) < 0:
+                continue
+            rows = np.zeros(10, np.int64)
+            k = non_finite_rows(arr2d, s.active, rows)
+            ids = s.node_id[rows[:k]]
+            raise SolverStop(f"NaN or infinity in '{name}'", self.time, self.cycle,
+                             [f"particle IDs: {', '.join(str(int(i)) for i in ids)}"])
 
     # ------------------------------------------------------------------ run
 
