@@ -268,11 +268,13 @@ class CpuBackend:
             self._slot = np.zeros(nb.cand.shape[0], np.int32)
         args = (nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner)
         with numba.parallel_chunksize(CHUNK):
-            classify_pass(*args, self.lneigh, self._slot, self._count, self._hred, self.dpnear)
+            classify_pass(*args, self.lneigh, self._slot, self._count, self._hred, self.dpnear,
+                          self.use_stab)
         if np.any(self._hred < state.h):
             state.h[:] = self._hred
             with numba.parallel_chunksize(CHUNK):
-                classify_pass(*args, 0, self._slot, self._count, self._hred, self.dpnear)
+                classify_pass(*args, 0, self._slot, self._count, self._hred, self.dpnear,
+                              self.use_stab)
         start = self._nbr_start
         np.cumsum(self._count, out=start[1:])
         nbr = self._nbr_buf[:int(start[-1])]

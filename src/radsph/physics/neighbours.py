@@ -205,10 +205,11 @@ def build_candidates(x, h, active, alpha, nneigh, ghost_of, gx, gowner, grid=Non
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def classify_pass(cand_start, cand, x, h, active, gx, gowner, lneigh, slot, count, hred,
-                  dpnear):
+                  dpnear, want_dp):
     """True neighbours of each active row, written into its candidate slots
     ``slot[cand_start[i]:cand_start[i] + count[i]]`` (ascending).  ``hred[i]`` = h after the
-    ``Lneigh`` reduction (or h); ``dpnear[i] = min_j r/h_ij`` (0 without neighbour)."""
+    ``Lneigh`` reduction (or h); ``dpnear[i] = min_j r/h_ij`` (0 without neighbour; only
+    computed when ``want_dp``, for Xi_Stab)."""
     n = x.shape[0]
     for i in prange(n):
         count[i] = 0
@@ -231,18 +232,17 @@ def classify_pass(cand_start, cand, x, h, active, gx, gowner, lneigh, slot, coun
                 dx0 = x[i, 0] - gx[j - n, 0]
                 dx1 = x[i, 1] - gx[j - n, 1]
                 dx2 = x[i, 2] - gx[j - n, 2]
-            if active[o] != 1:
-                continue
             s = h[i] + h[o]
             r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-            if r2 < s * s:
-                slot[p0 + c] = j
+            slot[p0 + c] = j   # branch-free: kept only if counted
+            if r2 < s * s and active[o] == 1:
                 c += 1
-                q = r2 / (s * s)
-                if q < best:
-                    best = q
+                if want_dp:
+                    q = r2 / (s * s)
+                    if q < best:
+                        best = q
         count[i] = c
-        if c > 0:
+        if want_dp and c > 0:
             dpnear[i] = 2.0 * np.sqrt(best)
         if lneigh > 0 and c > lneigh:
             rat = np.empty(c)
