@@ -373,6 +373,178 @@ def grnod_part(grnod_id: int, title: str, part_ids: Iterable[int]) -> list[str]:
     return [f"/GRNOD/PART/{grnod_id}", title_line(title)] + _id_list(part_ids)
 
 
+# ------------------------------------------------------------------ shells, rigid bodies, contact
+
+
+def _bit(flag) -> str:
+    """One-column 0/1 code of /BCS and of the /INTER/TYPE7 IBC flags."""
+    v = int(flag)
+    if v not in (0, 1):
+        raise ValueError(f"a kinematic code is 0 or 1, not {flag!r}")
+    return str(v)
+
+
+def mat_elast(mat_id: int, title: str, rho_i: float, E: float, nu: float = 0.0,
+              rho_0: float = 0.0) -> list[str]:
+    """``/MAT/ELAST`` (LAW1): ``RHO_I (1-20) | RHO_0 (21-40)``; ``E (1-20) | nu (21-40)``."""
+    return [f"/MAT/ELAST/{mat_id}", title_line(title),
+            line(fmt_real(rho_i), fmt_real(rho_0 or None)),
+            line(fmt_real(E), fmt_real(nu))]
+
+
+def prop_shell(prop_id: int, title: str, thick: float, Ishell: int = 0, Ismstr: int = 0,
+               Ish3n: int = 0, Idrill: int = 0, Ipinch: int = 0, P_Thick_Fail: float = 0.0,
+               Hm: float = 0.0, Hf: float = 0.0, Hr: float = 0.0, Dm: float = 0.0,
+               Dn: float = 0.0, N: int = 0, Ashear: float = 0.0, Ithick: int = 0,
+               Iplas: int = 0, Ipos: int = 0) -> list[str]:
+    """``/PROP/SHELL`` (TYPE1, 2025 format).
+
+    Card 2: Ishell Ismstr Ish3n Idrill Ipinch (5 x 10) blank (51-60) P_Thick_Fail (61-80).
+    Card 3: Hm Hf Hr Dm Dn (5 x 20).
+    Card 4: N (1-10) blank (11-20) Thick (21-40) Ashear (41-60) blank (61-70) Ithick (71-80)
+    Iplas (81-90) Ipos (91-100).
+    """
+    return [f"/PROP/SHELL/{prop_id}", title_line(title),
+            line(fmt_int(Ishell), fmt_int(Ismstr), fmt_int(Ish3n), fmt_int(Idrill),
+                 fmt_int(Ipinch), blank(10), fmt_real(P_Thick_Fail)),
+            line(fmt_real(Hm), fmt_real(Hf), fmt_real(Hr), fmt_real(Dm), fmt_real(Dn)),
+            line(fmt_int(N), blank(10), fmt_real(thick), fmt_real(Ashear), blank(10),
+                 fmt_int(Ithick), fmt_int(Iplas), fmt_int(Ipos))]
+
+
+def shell_cards(part_id: int, elements: Sequence[Sequence[int]], first_id: int = 1,
+                phi: Sequence[float] | None = None,
+                thick: Sequence[float] | None = None) -> list[str]:
+    """``/SHELL/part_ID``: ``shell_ID N1 N2 N3 N4`` (5 x 10) blank (51-60) ``PHI`` (61-80)
+    ``Thick`` (81-100) per element; ``elements`` are 4 node IDs each (blank PHI/Thick when
+    not given: the property's thickness)."""
+    out = [f"/SHELL/{part_id}",
+           "# shell_ID        N1        N2        N3        N4"
+           "                         PHI               Thick"]
+    for k, el in enumerate(elements):
+        if len(el) != 4:
+            raise ValueError("a /SHELL element has 4 nodes")
+        ph = None if phi is None else phi[k]
+        th = None if thick is None else thick[k]
+        out.append(line(fmt_int(first_id + k), *(fmt_int(n) for n in el), blank(10),
+                        fmt_real(ph), fmt_real(th)))
+    return out
+
+
+def sh3n_cards(part_id: int, elements: Sequence[Sequence[int]], first_id: int = 1,
+               phi: Sequence[float] | None = None,
+               thick: Sequence[float] | None = None) -> list[str]:
+    """``/SH3N/part_ID``: ``tria_ID N1 N2 N3`` (4 x 10) blank (41-70) ``PhiS`` (71-90)
+    ``Thick`` (91-110, beyond column 100 as the cfg has it) per element."""
+    out = [f"/SH3N/{part_id}",
+           "#  tria_ID        N1        N2        N3"
+           "                                        PhiS               Thick"]
+    for k, el in enumerate(elements):
+        if len(el) != 3:
+            raise ValueError("a /SH3N element has 3 nodes")
+        ph = None if phi is None else phi[k]
+        th = None if thick is None else thick[k]
+        out.append(line(fmt_int(first_id + k), *(fmt_int(n) for n in el), blank(30),
+                        fmt_real(ph), fmt_real(th)))
+    return out
+
+
+def surf_part(surf_id: int, title: str, part_ids: Iterable[int]) -> list[str]:
+    """``/SURF/PART``: part IDs, 10 per line (a negative ID reverses its segments)."""
+    return [f"/SURF/PART/{surf_id}", title_line(title)] + _id_list(part_ids)
+
+
+def bcs(bcs_id: int, title: str, grnod_id: int, trans: Sequence[int] = (1, 1, 1),
+        rot: Sequence[int] = (1, 1, 1), skew_id: int = 0) -> list[str]:
+    """``/BCS``: columns 4-6 ``Tx Ty Tz``, 7 blank, 8-10 ``Rx Ry Rz`` (one digit each),
+    ``skew_ID`` (11-20), ``grnod_ID`` (21-30); e.g. ``   111 111         0         5``."""
+    codes = "   " + "".join(_bit(v) for v in trans) + " " + "".join(_bit(v) for v in rot)
+    return [f"/BCS/{bcs_id}", title_line(title),
+            line(codes, fmt_int(skew_id), fmt_int(grnod_id))]
+
+
+def impvel(impvel_id: int, title: str, funct_idt: int, dir_: str, grnod_id: int,
+           fscale_y: float = 0.0, ascale_x: float = 0.0, tstart: float = 0.0,
+           tstop: float = 0.0, skew_id: int = 0, sensor_id: int = 0, frame_id: int = 0,
+           icoor: int = 0) -> list[str]:
+    """``/IMPVEL`` (2012 format): ``funct_IDT | Dir | skew_ID | sensor_ID | grnod_ID |
+    frame_ID | Icoor`` (7 x 10; Dir left-aligned); ``Ascale_x | Fscale_Y | Tstart | Tstop``
+    (4 x 20).  Blank scales mean 1, Tstop 0 means never."""
+    if dir_ not in ("X", "Y", "Z", "XX", "YY", "ZZ"):
+        raise ValueError("IMPVEL Dir is X, Y, Z, XX, YY or ZZ")
+    return [f"/IMPVEL/{impvel_id}", title_line(title),
+            line(fmt_int(funct_idt), fmt_key(dir_), fmt_int(skew_id), fmt_int(sensor_id),
+                 fmt_int(grnod_id), fmt_int(frame_id), fmt_int(icoor)),
+            line(fmt_real(ascale_x), fmt_real(fscale_y), fmt_real(tstart), fmt_real(tstop))]
+
+
+def rbody(rbody_id: int, title: str, node_id: int, grnd_id: int, mass: float = 0.0,
+          sens_id: int = 0, skew_id: int = 0, ispher: int = 0, ikrem: int = 0, icog: int = 0,
+          surf_id: int = 0, J: Sequence[float] = (0.0, 0.0, 0.0),
+          J_off: Sequence[float] = (0.0, 0.0, 0.0), ioptoff: int = 0,
+          ifail: int = 0) -> list[str]:
+    """``/RBODY`` (2021 format).
+
+    Card 2: node_ID sens_ID Skew_ID Ispher (4 x 10) Mass (41-60) grnd_ID (61-70) Ikrem
+    (71-80) ICoG (81-90) surf_ID (91-100).  Card 3: Jxx Jyy Jzz; card 4: Jxy Jyz Jxz
+    (3 x 20 each).  Card 5: Ioptoff Ifail (2 x 10); no failure card (Ifail = 0 only).
+    """
+    if ifail:
+        raise ValueError("the failure card of /RBODY (Ifail != 0) is not written")
+    return [f"/RBODY/{rbody_id}", title_line(title),
+            line(fmt_int(node_id), fmt_int(sens_id), fmt_int(skew_id), fmt_int(ispher),
+                 fmt_real(mass), fmt_int(grnd_id), fmt_int(ikrem), fmt_int(icog),
+                 fmt_int(surf_id)),
+            line(*(fmt_real(v) for v in J)),
+            line(*(fmt_real(v) for v in J_off)),
+            line(fmt_int(ioptoff), fmt_int(ifail))]
+
+
+def inter_type7(inter_id: int, title: str, grnd_ids: int, surf_idm: int, Istf: int = 0,
+                Ithe: int = 0, Igap: int = 0, Ibag: int = 0, Idel: int = 0, Icurv: int = 0,
+                Iadm: int = 0, Fscalegap: float = 0.0, Gap_max: float = 0.0,
+                Fpenmax: float = 0.0, Itied: int = 0, Ists: int = 0, Stmin: float = 0.0,
+                Stmax: float = 0.0, mesh_size: float = 0.0, dtmin: float = 0.0,
+                Irem_gap: int = 0, Irem_i2: int = 0,
+                curv_nodes: tuple[int, int] = (0, 0), Stfac: float = 0.0, Fric: float = 0.0,
+                Gapmin: float = 0.0, Tstart: float = 0.0, Tstop: float = 0.0,
+                IBC: Sequence[int] = (0, 0, 0), Inacti: int = 0, VIS_S: float = 0.0,
+                VIS_F: float = 0.0, Bumult: float = 0.0, Ifric: int = 0, Ifiltr: int = 0,
+                Xfreq: float = 0.0, Iform: int = 0, sens_ID: int = 0, fct_IDF: int = 0,
+                AscaleF: float = 0.0, fric_ID: int = 0) -> list[str]:
+    """``/INTER/TYPE7`` (2026 format, walls spec 3.1), cards 2 to 7 (+ 4b when Icurv is 1
+    or 2).  Friction-law (Ifric > 0), Iadm = 2 and thermal cards are not written.
+
+    2: grnd_IDs surf_IDm Istf Ithe Igap (5 x 10) blank Ibag Idel Icurv Iadm (10 each).
+    3: Fscalegap Gap_max Fpenmax (3 x 20) blank (20) Itied Ists (2 x 10).
+    4: Stmin Stmax %mesh_size dtmin (4 x 20) Irem_gap Irem_i2 (2 x 10).
+    5: Stfac Fric Gapmin Tstart Tstop (5 x 20).
+    6: blank (1-7) IBC x y z (8, 9, 10) blank (11-30) Inacti (31-40) VIS_S VIS_F Bumult
+       (3 x 20).
+    7: Ifric Ifiltr (2 x 10) Xfreq (20) Iform sens_ID fct_IDF (3 x 10) AscaleF (20)
+       fric_ID (10).
+    """
+    if Ifric > 0 or Iadm == 2 or Ithe == 1:
+        raise ValueError("friction-law, Iadm = 2 and thermal cards are not written")
+    out = [f"/INTER/TYPE7/{inter_id}", title_line(title),
+           line(fmt_int(grnd_ids), fmt_int(surf_idm), fmt_int(Istf), fmt_int(Ithe),
+                fmt_int(Igap), blank(10), fmt_int(Ibag), fmt_int(Idel), fmt_int(Icurv),
+                fmt_int(Iadm)),
+           line(fmt_real(Fscalegap), fmt_real(Gap_max), fmt_real(Fpenmax), blank(20),
+                fmt_int(Itied), fmt_int(Ists)),
+           line(fmt_real(Stmin), fmt_real(Stmax), fmt_real(mesh_size), fmt_real(dtmin),
+                fmt_int(Irem_gap), fmt_int(Irem_i2))]
+    if Icurv in (1, 2):
+        out.append(line(fmt_int(curv_nodes[0]), fmt_int(curv_nodes[1])))
+    out += [line(fmt_real(Stfac), fmt_real(Fric), fmt_real(Gapmin), fmt_real(Tstart),
+                 fmt_real(Tstop)),
+            line(blank(7), *(_bit(v) for v in IBC), blank(20), fmt_int(Inacti),
+                 fmt_real(VIS_S), fmt_real(VIS_F), fmt_real(Bumult)),
+            line(fmt_int(Ifric), fmt_int(Ifiltr), fmt_real(Xfreq), fmt_int(Iform),
+                 fmt_int(sens_ID), fmt_int(fct_IDF), fmt_real(AscaleF), fmt_int(fric_ID))]
+    return out
+
+
 # ------------------------------------------------------------------ time histories
 
 
