@@ -63,35 +63,42 @@ def impose_pressure(state, rows: np.ndarray, p_new: np.ndarray) -> float:
 
 
 def drop_inactive_from_neighbour_lists(state) -> None:
-    """Remove inactive rows (and ghosts of inactive owners) from the true-neighbour CSR."""
+    """Remove inactive rows (and ghosts of inactive owners) from the true-neighbour CSR.
+
+    One compiled pass over the lists (the NumPy version, with its per-entry temporaries,
+    cost about 0.4 s per call at 100k particles)."""
     nl = state.neighbours
     start = np.asarray(nl.nbr_start, np.int64)
     nbr = np.asarray(nl.nbr)
     nrows = start.shape[0] - 1
     if nbr.size == 0 or nrows <= 0:
         return
-    n = state.n
-    target = nbr.astype(np.int64)
-    ghost = target >= n
     owner = np.asarray(state.ghosts.owner, np.int64)
-    if np.any(ghost):
-        g = target[ghost] - n
-        mapped = np.full(g.shape, -1, np.int64)
-        valid = g < owner.shape[0]
-        mapped[valid] = owner[g[valid]]
-        target[ghost] = mapped
-    keep = np.zeros(nbr.shape[0], bool)
-    ok = target >= 0
-    keep[ok] = state.active[target[ok]] == 1
-    entry_row = np.repeat(np.arange(nrows, dtype=np.int64), np.diff(start))
-    own_active = np.ones(nrows, bool)
-    own_active[:min(nrows, n)] = state.active[:min(nrows, n)] == 1
-    keep &= own_active[entry_row]
-    counts = np.bincount(entry_row[keep], minlength=nrows)
-    new_start = np.zeros(nrows + 1, np.int64)
-    np.cumsum(counts, out=new_start[1:])
-    nl.nbr = np.ascontiguousarray(nbr[keep])
+    new_start, new_nbr = _compact_lists(start, nbr, state.active, owner, state.n)
+    nl.nbr = new_nbr
     nl.nbr_start = new_start
+
+
+@njit(cache=True)
+def _compact_lists(start, nbr, active, owner, n):
+    nrows = start.shape[0] - 1
+    out = np.empty_like(nbr)
+    new_start = np.zeros(nrows + 1, np.int64)
+    k = 0
+    for i in range(nrows):
+        if i >= n or active[i] == 1:
+            for jj in range(start[i], start[i + 1]):
+                j = nbr[jj]
+                if j >= n:
+                    g = j - n
+                    if g >= owner.shape[0] or owner[g] < 0 or active[owner[g]] != 1:
+                        continue
+                elif active[j] != 1:
+                    continue
+                out[k] = j
+                k += 1
+        new_start[i + 1] = k
+    return new_start, out[:k].copy()
 
 
 @njit(cache=True)
