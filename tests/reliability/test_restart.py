@@ -150,3 +150,35 @@ def test_checkpoint_of_another_deck_is_refused(reference, tmp_path):
     with pytest.raises(DeckError, match="another deck"):
         restore(Simulation(read_deck(other), write_outputs=False),
                 read_checkpoint(tmp_path / "c.rst"))
+
+
+def test_restart_with_walls_bodies_contacts_and_every_inout_kind():
+    """The all-keywords deck: inlet, outlet, frontier, section, /RWALL, /RBODY,
+    /INTER/TYPE7, /IMPVEL, /GRAV, /SPHBCS; interrupted at half time."""
+    from .corpus import DECKS
+
+    deck = DECKS / "all_keywords_0000.rad"
+    tstop = 0.02
+
+    def build():
+        return Simulation(read_deck(deck), write_outputs=False)
+
+    ref = build()
+    assert ref.run(tstop)[0] == 0
+    first = build()
+    first.run(tstop / 2)
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = write_checkpoint(first, f"{tmp}/c.rst")
+        second = build()
+        restore(second, read_checkpoint(path))
+    assert second.cycle == first.cycle and 0 < second.cycle < ref.cycle
+    assert second.run(tstop)[0] == 0
+    assert second.cycle == ref.cycle
+    assert_same_state(second.state, ref.state)
+    assert np.array_equal(second.nodes.x, ref.nodes.x)
+    assert np.array_equal(second.nodes.v, ref.nodes.v)
+    for wall, wref in zip(second.rwalls, ref.rwalls, strict=True):
+        assert np.array_equal(wall.reaction, wref.reaction)
+    assert second.energy.__dict__ == ref.energy.__dict__

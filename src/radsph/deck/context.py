@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from radsph.deck.fields import parse_int, parse_real
@@ -79,7 +80,12 @@ class Card:
             self.ctx.error(self.where(c1, c2), self.keyword, "not a real number", name,
                            text.strip(), "a real number such as 1.5, -.03815 or 1.5D+03")
             return 0.0
-        return value * self.ctx.conv(dim) if value != 0.0 else 0.0
+        value = value * self.ctx.conv(dim) if value != 0.0 else 0.0
+        if not math.isfinite(value):
+            self.ctx.error(self.where(c1, c2), self.keyword, "number out of range", name,
+                           text.strip(), "a finite real number (magnitude below 1e308)")
+            return 0.0
+        return value
 
     def text(self, c1: int, c2: int) -> str:
         """String field, stripped."""

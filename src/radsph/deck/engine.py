@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import re
 
@@ -26,7 +27,11 @@ def _values(block: Block, ctx: Context, names: list[str], required: int) -> list
     for k, tok in enumerate(tokens[: len(names)]):
         col = line.text.find(tok, col - 1) + 1
         v = parse_real(tok)
-        if v is None:
+        if v is not None and not math.isfinite(v):
+            ctx.error(line.where(col, col + len(tok) - 1), block.keyword, "number out of range",
+                      names[k], tok, "a finite number")
+            v = 0.0
+        elif v is None:
             ctx.error(line.where(col, col + len(tok) - 1), block.keyword, "not a number",
                       names[k], tok, "a number")
             v = 0.0

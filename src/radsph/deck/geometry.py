@@ -30,14 +30,24 @@ def read_node(block: Block, b: Builder) -> None:
             b.add_node(uid, xyz)
 
 
+def _scaled(v: np.ndarray) -> np.ndarray | None:
+    """``v`` divided by its largest component magnitude (None when not finite)."""
+    if not np.isfinite(v).all():
+        return None
+    big = float(np.max(np.abs(v))) if v.size else 0.0
+    return v / big if big > 1e100 or 0.0 < big < 1e-100 else v  # usual sizes: unchanged
+
+
 def orthonormal_axes(yp, zp) -> np.ndarray | None:
     """Rows x', y', z' from the given Y' and Z' directions: x' = Y' x Z', y' = Z' x x'."""
-    yp = np.asarray(yp, float)
-    zp = np.asarray(zp, float)
+    yp = _scaled(np.asarray(yp, float))  # scaled first: huge components cannot overflow
+    zp = _scaled(np.asarray(zp, float))
+    if yp is None or zp is None:
+        return None
     xp = np.cross(yp, zp)
     yq = np.cross(zp, xp)
     nx, ny, nz = (float(np.linalg.norm(v)) for v in (xp, yq, zp))
-    if min(nx, ny, nz) <= 1e-30:
+    if not np.isfinite([nx, ny, nz]).all() or min(nx, ny, nz) <= 1e-30:
         return None
     return np.array([xp / nx, yq / ny, zp / nz])
 
