@@ -91,3 +91,29 @@ def test_restarted_and_uninterrupted_runs_are_identical(twice, tmp_path):
     numba.set_num_threads(1)
     assert again.cycles == a.cycles
     assert_same_state(a.state, again.state)
+
+
+def test_ctrl_c_writes_a_checkpoint_then_stops(tmp_path):
+    deck = channel_deck(tmp_path, tstop=1.0)
+    out = tmp_path / "out"
+    lst = out / "chan_0001.out"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "radsph.cli", "run", str(deck), "--out", str(out), "--quiet"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 120 and proc.poll() is None and not (
+                lst.exists() and lst.stat().st_size > 2000):
+            time.sleep(0.05)
+        assert proc.poll() is None, proc.stderr.read().decode()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 130, err.decode()
+    assert "checkpoint written" in err.decode()
+    payload = read_checkpoint(out / "checkpoint.rst")
+    assert payload["cycle"] > 0
+    read_outputs(out, "chan")
