@@ -22,10 +22,25 @@ fastest particle), nothing else in the state is changed.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from radsph.boundaries.inout.flow_filter import ButterworthFilter
 from radsph.boundaries.inout.zones import Condition, candidate_rows
+
+
+@njit(cache=True)
+def part_speed_max(part, active, v, p):
+    """Largest speed of the active particles of part p; -1 when there is none."""
+    best = -1.0
+    for i in range(part.shape[0]):
+        if part[i] == p and active[i] == 1:
+            s2 = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1] + v[i, 2] * v[i, 2]
+            if s2 > best:
+                best = s2
+    return math.sqrt(best) if best >= 0.0 else -1.0
 
 
 class CrossingCounter:
@@ -41,10 +56,9 @@ class CrossingCounter:
         surf = cond.surface
         verts_new = surf.vertices(state, nodes)
         verts_old = surf.vertices(state, nodes, dt_back=dt_old) if surf.moves else verts_new
-        of_part = (state.part == cond.part_index) & (state.active == 1)
-        if not np.any(of_part):
+        vmax = part_speed_max(state.part, state.active, state.v, cond.part_index)
+        if vmax < 0.0:   # no active particle of the part
             return 0.0, 0
-        vmax = float(np.sqrt(np.max(np.sum(state.v[of_part] ** 2, axis=1))))
         vnode = surf.node_speed_max(state, nodes)
         scale = float(np.max(np.abs(verts_new))) + 1.0
         margin = max(extra_margin, (vmax + vnode) * dt_old * 1.01) + 1e-12 * scale

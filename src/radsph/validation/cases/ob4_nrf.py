@@ -17,6 +17,10 @@ NRF at x = L with P_inf = 0.  Probes (``/TH/SPHCEL`` on the section's particles)
 and L - 5 sigma; the ratio is corrected for the pulse's own decay along the column, measured
 between the two probes (``R = |p_r| / (P_i f^2)``, f = decay over 5 sigma).
 
+Variant ``closed`` (not in the report sets; used by tests/inout_system): no NRF, the column
+ends at a SLIDE plane at x = L, which reflects the pulse as a compression of the same
+amplitude (ratio ~1, measured with the sign of the incident pulse).
+
 Resolution = sigma / dx (10 by default; 10, 20, 40 for --long).  Artificial viscosity nearly
 off (qa = 0.01, qb = 0.02).
 """
@@ -44,7 +48,7 @@ TOLERANCE = {"reflection ratio": 0.02}
 
 
 def lc_over_sigma(variant: str) -> float:
-    return float(variant.removeprefix("lc"))
+    return float("inf") if variant == "closed" else float(variant.removeprefix("lc"))
 
 
 def build(resolution: int, variant: str = "lc1") -> CaseBuilder:
@@ -54,7 +58,8 @@ def build(resolution: int, variant: str = "lc1") -> CaseBuilder:
     eos = water_eos(RHO0, C0)
     b = CaseBuilder(NAME, f"{TITLE}, {variant}, sigma/dx = {resolution}", resolution, variant)
     b.add_part(1, "water", RHO0 * dx**3, eos, 0.0, AV_ACOUSTIC)
-    xyz = fluid_block(0.0, L + 2 * h, NC, dx, ny=NC)
+    closed = variant == "closed"
+    xyz = fluid_block(0.0, L if closed else L + 2 * h, NC, dx, ny=NC, first_at_lo=not closed)
     ids = b.add_particles(1, xyz)
     column_walls(b, NC * dx)
     tau = SIGMA / C0
@@ -71,7 +76,10 @@ def build(resolution: int, variant: str = "lc1") -> CaseBuilder:
     b.add_inlet(1, column_section(0.0, NC, dx), (1.0, 0.0, 0.0), dx, dist, fct_v, 1.0,
                 fct_rho=fct_r, vn_max=AMPLITUDE / (RHO0 * C0))
     lc = lc_over_sigma(variant) * SIGMA
-    b.add_nrf(1, column_section(L, NC, dx), (-1.0, 0.0, 0.0), dx, dist, lc, 0.0)
+    if closed:
+        b.add_plane((L, 0.0, 0.0), (-1.0, 0.0, 0.0), "SLIDE", "closed end x=L")
+    else:
+        b.add_nrf(1, column_section(L, NC, dx), (-1.0, 0.0, 0.0), dx, dist, lc, 0.0)
     b.add_reserve(1, 2 * NC * NC)
     probes = {}
     for name, xp in (("L-10sigma", L - 10 * SIGMA), ("L-5sigma", L - 5 * SIGMA)):
@@ -110,7 +118,9 @@ def measure(result, setup: dict) -> dict:
     split = setup["t_split"]
     inc1 = float(np.max(p1[t < split - 5 * setup["sigma"] / C0]))
     inc2 = float(np.max(p2[t < split]))
-    refl = float(-np.min(p2[t > split]))
+    # an NRF reflects a rarefaction (P_inf = 0 pulls the pulse down); a wall a compression
+    refl = float(np.max(p2[t > split]) if setup["variant"] == "closed"
+                 else -np.min(p2[t > split]))
     f = inc2 / inc1 if inc1 > 0 else 1.0
     out.update(incident=inc2, reflected=refl, decay_per_5sigma=f,
                ratio_raw=refl / inc2, ratio=refl / (inc2 * f * f))
