@@ -348,14 +348,23 @@ class Simulation:
         every = checkpoint_every or self.model.engine.rfile_n
         ckpt = Path(checkpoint_path) if checkpoint_path else self.out_dir / "checkpoint.rst"
         status, reason = EXIT_OK, "NORMAL TERMINATION"
+        # Ctrl-C is taken at the end of a cycle, so that its checkpoint is a consistent
+        # state; a second Ctrl-C interrupts at once (and then no checkpoint is written).
+        interrupted: list[int] = []
+        previous = _catch_sigint(interrupted)
+        at_boundary = True
         try:
             if self.outputs is not None and self.cycle > 0:  # restarted run
                 self.outputs.start(self)
                 self._outputs_started = True
             while self.time < tstop * (1.0 - 1e-12):
+                at_boundary = False
                 self.step()
+                at_boundary = True
                 if every and self.cycle % every == 0:
                     write_checkpoint(self, ckpt)
+                if interrupted:
+                    raise KeyboardInterrupt
         except SolverStop as stop:
             # every stop is raised inside the cycle from t^n: the place is the simulation's
             stop.cycle, stop.time = self.cycle, self.time
@@ -367,15 +376,48 @@ class Simulation:
                 except Exception as exc:  # never hide the stop behind an output error
                     reason += f"\n  (outputs at t = 0 not written: {exc!r})"
         except KeyboardInterrupt:
-            write_checkpoint(self, ckpt)
-            status, reason = 130, f"INTERRUPTED: checkpoint written to {ckpt}"
+            status = 130
+            if at_boundary:
+                write_checkpoint(self, ckpt)
+                reason = f"INTERRUPTED at cycle {self.cycle}: checkpoint written to {ckpt}"
+            else:
+                reason = f"INTERRUPTED inside cycle {self.cycle}: no checkpoint written"
         except Exception as exc:  # a bug in radsph: keep the outputs readable, then raise
             status, reason = EXIT_INTERNAL, f"INTERNAL ERROR: {exc!r}"
             raise
         finally:
+            _restore_sigint(previous)
             if self.outputs is not None:
                 self.outputs.finish(self, status, reason)
         return status, reason
+
+
+def _catch_sigint(flag: list):
+    """Make Ctrl-C append to ``flag`` (main thread only); returns the previous handler."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def on_sigint(signum, frame):
+        flag.append(signum)
+        signal.signal(signal.SIGINT, signal.default_int_handler)  # the next one: at once
+
+    try:
+        return signal.signal(signal.SIGINT, on_sigint) or signal.default_int_handler
+    except (ValueError, OSError):
+        return None
+
+
+def _restore_sigint(previous) -> None:
+    if previous is not None:
+        import signal
+
+        try:
+            signal.signal(signal.SIGINT, previous)
+        except (ValueError, OSError):
+            pass
 
 
 SMALL_MODEL = 20000  # particles below which one thread is faster than the thread pool
