@@ -34,8 +34,10 @@ from radsph.errors import DeckError, DeckIssue, Where
 
 FORMAT = "radsph-checkpoint"
 FORMAT_VERSION = 2
-# Simulation attributes that are rebuilt from the deck or belong to the outputs.
-_NOT_SAVED = frozenset({"model", "outputs", "_outputs_started", "out_dir", "timers"})
+# Simulation attributes that are rebuilt from the deck or belong to the outputs; the
+# engine options (time-step factor and DTMIN) come from the engine deck of the restart.
+_NOT_SAVED = frozenset({"model", "outputs", "_outputs_started", "out_dir", "timers",
+                        "dtfac", "dtmin"})
 # Modules whose objects are constants of the deck: kept as built, never saved.
 _CONSTANT_MODULES = ("radsph.model", "radsph.errors", "pathlib", "numba")
 _KEEP = {"k": 1}  # "keep the freshly built value"

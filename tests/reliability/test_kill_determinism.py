@@ -96,14 +96,14 @@ def test_restarted_and_uninterrupted_runs_are_identical(twice, tmp_path):
 def test_ctrl_c_writes_a_checkpoint_then_stops(tmp_path):
     deck = channel_deck(tmp_path, tstop=1.0)
     out = tmp_path / "out"
-    lst = out / "chan_0001.out"
+    th = out / "chanT01.csv"
     proc = subprocess.Popen(
         [sys.executable, "-m", "radsph.cli", "run", str(deck), "--out", str(out), "--quiet"],
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
         t0 = time.monotonic()
         while time.monotonic() - t0 < 120 and proc.poll() is None and not (
-                lst.exists() and lst.stat().st_size > 2000):
+                th.exists() and th.read_text().count("\n") > 5):
             time.sleep(0.05)
         assert proc.poll() is None, proc.stderr.read().decode()
         proc.send_signal(signal.SIGINT)
@@ -114,6 +114,17 @@ def test_ctrl_c_writes_a_checkpoint_then_stops(tmp_path):
             proc.wait()
     assert proc.returncode == 130, err.decode()
     assert "checkpoint written" in err.decode()
+    assert "inside cycle" not in err.decode()
     payload = read_checkpoint(out / "checkpoint.rst")
     assert payload["cycle"] > 0
     read_outputs(out, "chan")
+    # the checkpoint is a cycle boundary: continuing from it matches an uninterrupted run
+    target = payload["cycle"] + 5
+    ref = Simulation(read_deck(deck), write_outputs=False)
+    while ref.cycle < target:
+        ref.step()
+    sim = Simulation(read_deck(deck), write_outputs=False)
+    restore(sim, payload)
+    while sim.cycle < target:
+        sim.step()
+    assert_same_state(sim.state, ref.state)
