@@ -85,39 +85,40 @@ def _pick(rng: random.Random, items):
 # each: (data, rng, payload, ctx) -> data ; ctx holds the folder paths for #include
 
 
-def truncate_line(data, rng, payload, ctx):
-    rows = _lines(data)
-    k = rng.randrange(len(rows))
-    rows[k] = rows[k][:rng.randrange(len(rows[k]) + 1)]
-    return _join(rows)
+def _on_row(data_only: bool):
+    """Mutation of one line: ``fn(row, rng, payload) -> row`` (None: no change)."""
+    def wrap(fn):
+        def mutate(data, rng, payload, ctx):
+            rows = _lines(data)
+            k = _pick(rng, _data_rows(rows) if data_only else range(len(rows)))
+            new = None if k is None else fn(rows[k], rng, payload)
+            if new is None:
+                return data
+            rows[k] = new
+            return _join(rows)
+        mutate.__name__ = fn.__name__
+        return mutate
+    return wrap
 
 
-def letter_in_number(data, rng, payload, ctx):
-    rows = _lines(data)
-    k = _pick(rng, _data_rows(rows))
-    if k is None:
-        return data
-    digits = [i for i, ch in enumerate(rows[k]) if 48 <= ch <= 57]
+@_on_row(False)
+def truncate_line(row, rng, payload):
+    return row[:rng.randrange(len(row) + 1)]
+
+
+@_on_row(True)
+def letter_in_number(row, rng, payload):
+    digits = [i for i, ch in enumerate(row) if 48 <= ch <= 57]
     if not digits:
-        return data
+        return None
     i = _pick(rng, digits)
-    letter = _pick(rng, b"aAxOlIeEdD.-+,;*")
-    rows[k] = rows[k][:i] + bytes([letter]) + rows[k][i + 1:]
-    return _join(rows)
+    return row[:i] + bytes([_pick(rng, b"aAxOlIeEdD.-+,;*")]) + row[i + 1:]
 
 
-def shift_field(data, rng, payload, ctx):
-    rows = _lines(data)
-    k = _pick(rng, _data_rows(rows))
-    if k is None:
-        return data
-    row = rows[k]
+@_on_row(True)
+def shift_field(row, rng, payload):
     i = rng.randrange(len(row) + 1)
-    if rng.random() < 0.5:
-        rows[k] = row[:i] + b" " + row[i:]
-    else:
-        rows[k] = row[:i] + row[i + 1:]
-    return _join(rows)
+    return row[:i] + b" " + row[i:] if rng.random() < 0.5 else row[:i] + row[i + 1:]
 
 
 def delete_card(data, rng, payload, ctx):
@@ -171,16 +172,12 @@ _HUGE = ["9999999999", "-999999999", "2147483648", "999999999", "0", "-1", "1e30
          "-1e308", "1e-320", "1.0E+999", "NaN", "inf", "-inf", "9" * 20, "1D+300"]
 
 
-def huge_value(data, rng, payload, ctx):
-    rows = _lines(data)
-    k = _pick(rng, _data_rows(rows))
-    if k is None:
-        return data
+@_on_row(True)
+def huge_value(row, rng, payload):
     width = _pick(rng, [10, 20])
     col = width * rng.randrange(100 // width)
     text = _pick(rng, _HUGE).rjust(width)[-width:].encode()
-    rows[k] = rows[k][:col].ljust(col) + text + rows[k][col + width:]
-    return _join(rows)
+    return row[:col].ljust(col) + text + row[col + width:]
 
 
 def binary_junk(data, rng, payload, ctx):
@@ -208,17 +205,13 @@ def line_ends(data, rng, payload, ctx):
     return _join(rows)
 
 
-def tabs(data, rng, payload, ctx):
-    rows = _lines(data)
-    k = rng.randrange(len(rows))
-    row = rows[k]
+@_on_row(False)
+def tabs(row, rng, payload):
     spaces = [m.start() for m in re.finditer(rb" +", row)]
     if not spaces:
-        rows[k] = b"\t" + row
-    else:
-        i = _pick(rng, spaces)
-        rows[k] = row[:i] + b"\t" + row[i:].lstrip(b" ")
-    return _join(rows)
+        return b"\t" + row
+    i = _pick(rng, spaces)
+    return row[:i] + b"\t" + row[i:].lstrip(b" ")
 
 
 def swap_lines(data, rng, payload, ctx):

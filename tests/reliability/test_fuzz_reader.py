@@ -87,32 +87,19 @@ def _report(capsys, stats, title):
 N_DEFAULT, N_LONG = 500, 10_000
 
 
-def test_fuzz_reader_500(seeds, fuzz_dir, capsys):
+@pytest.mark.parametrize("n_cases", [N_DEFAULT, pytest.param(N_LONG, marks=pytest.mark.long)])
+def test_fuzz_reader(seeds, fuzz_dir, capsys, n_cases):
     stats: Counter = Counter()
 
-    @settings(max_examples=N_DEFAULT, **SETTINGS)
+    @settings(max_examples=n_cases, **SETTINGS)
     @given(case=cases(len(seeds)))
     def run(case):
         _run_fuzz(seeds, fuzz_dir, case, stats)
 
     run()
-    _report(capsys, stats, "fuzz (default)")
-    assert stats["cases"] >= N_DEFAULT
+    _report(capsys, stats, f"fuzz ({n_cases} asked)")
+    assert stats["cases"] >= n_cases
     assert stats["model"] and stats["input error"]  # the corpus reaches both outcomes
-
-
-@pytest.mark.long
-def test_fuzz_reader_10000(seeds, fuzz_dir, capsys):
-    stats: Counter = Counter()
-
-    @settings(max_examples=N_LONG, **SETTINGS)
-    @given(case=cases(len(seeds)))
-    def run(case):
-        _run_fuzz(seeds, fuzz_dir, case, stats)
-
-    run()
-    _report(capsys, stats, "fuzz (long)")
-    assert stats["cases"] >= N_LONG
 
 
 def test_fuzz_contract_catches_a_traceback(tmp_path, monkeypatch):
