@@ -223,6 +223,8 @@ class Simulation:
                 dt2, self.dt_kind, self.dt_id = contact.time_step(), "INTER", contact.inter_id
         if self.shell_dt.dt < dt2:
             dt2, self.dt_kind, self.dt_id = self.shell_dt.dt, "SHELL", self.shell_dt.elem_id
+            if self.cycle == 0 and self.shell_dt.warning:
+                self.model.warnings.append(self.shell_dt.warning)
         if not np.isfinite(dt2) or dt2 <= 0:
             raise SolverStop("no valid time step (NaN or zero)", t, self.cycle,
                              [f"particle ID {self.dt_id}"])
