@@ -179,7 +179,8 @@ class _Decoder:
             self.done[path] = target
             current = vars(target)
             for name, item in node["f"].items():
-                if not isinstance(name, str) or not name.isidentifier():
+                if not isinstance(name, str) or not name.isidentifier() \
+                        or name.startswith("__"):
                     raise CheckpointMismatch(f"{path}: bad field name {name!r}")
                 value = self.decode(item, current.get(name), f"{path}.{name}")
                 object.__setattr__(target, name, value)
@@ -269,7 +270,7 @@ def restore(sim, payload: dict) -> None:
     current = vars(sim)
     try:
         for name, node in header["graph"].items():
-            if name in _NOT_SAVED or not name.isidentifier():
+            if name in _NOT_SAVED or not name.isidentifier() or name.startswith("__"):
                 raise CheckpointMismatch(f"unexpected entry {name!r}")
             setattr(sim, name, dec.decode(node, current.get(name), name))
     except (CheckpointMismatch, TypeError, ValueError, KeyError, AttributeError) as exc:

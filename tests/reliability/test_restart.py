@@ -182,3 +182,17 @@ def test_restart_with_walls_bodies_contacts_and_every_inout_kind():
     for wall, wref in zip(second.rwalls, ref.rwalls, strict=True):
         assert np.array_equal(wall.reaction, wref.reaction)
     assert second.energy.__dict__ == ref.energy.__dict__
+
+
+def test_a_crafted_checkpoint_cannot_change_classes(reference, tmp_path):
+    deck, _ = reference
+    sim = Simulation(read_deck(deck), write_outputs=False)
+    write_checkpoint(sim, tmp_path / "c.rst")
+    payload = read_checkpoint(tmp_path / "c.rst")
+    payload["header"]["graph"]["energy"]["f"]["__class__"] = {"ref": "<sim>"}
+    with pytest.raises(DeckError, match="does not fit"):
+        restore(Simulation(read_deck(deck), write_outputs=False), payload)
+    payload = read_checkpoint(tmp_path / "c.rst")
+    payload["header"]["graph"]["energy"]["o"] = "Simulation"
+    with pytest.raises(DeckError, match="does not fit"):
+        restore(Simulation(read_deck(deck), write_outputs=False), payload)
