@@ -87,7 +87,7 @@ def write(name: str, mod, resolution, variant, lines, root: str = "ROOT") -> Pat
 
 def main() -> None:
     for name, (mod, res, variant, lines) in EXAMPLES.items():
-        print(write(name, mod, res, variant, lines))
+        print(write(name, mod, res, variant, lines, root=name))
     print(write("channel", ob1_plug_flow, 10, "a", CHANNEL, root="channel"))
 
 
