@@ -73,10 +73,15 @@ def order_is_1(part, order_tab, out):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _book_work(wfvis, pvis, active, dt12):
+def _book_work(wfvis, pvis, active, dt12, eint, vol0, heat):
+    """``wfvis += P_vis DT12`` (WFVIS, <= 0); with ``heat`` the same work, with the opposite
+    sign, is added to the internal energy: ``eint -= P_vis DT12 / V0`` (viscous heating)."""
     for i in prange(wfvis.shape[0]):
         if active[i] == 1:
-            wfvis[i] += pvis[i] * dt12
+            w = pvis[i] * dt12
+            wfvis[i] += w
+            if heat:
+                eint[i] -= w / vol0[i]
 
 
 def _sphglo_get(sphglo, name, default):
@@ -116,7 +121,9 @@ class CpuBackend:
       the viscous power of the cycle in ``self.pvis``.
     * ``smoothing_length(state, dt1)``: h update (raises ``SolverStop`` on ``h < 1e-20``).
     * ``conservative_smoothing(state, dt12)``: books the viscous work
-      ``wfvis += pvis DT12``, then adds the smoothing forces to ``state.a``.
+      ``wfvis += pvis DT12`` and, with ``viscous_heating`` (default True, a deviation from
+      Radioss' QVIS = 0), heats the particle by the same work, ``eint -= pvis DT12 / V0``;
+      then adds the smoothing forces to ``state.a``.
     * ``time_step(state, dtfac) -> (dt, row)``: ``dtfac`` a float or an array per part;
       per-particle steps are left in ``self.dt_particle``.
     * ``internal_energy(state)``: sum of ``eint vol0``; ``kinetic_energy(state)``: sum of
@@ -133,6 +140,12 @@ class CpuBackend:
         # body-force acceleration (gravity) for the hydrostatic ghost pressure; set by
         # the cycle each step (zero: plain mirror ghosts)
         self.body_force = np.zeros(3)
+        # viscous heating: the artificial-viscosity work goes into EINT (a deviation from
+        # Radioss, where QVIS = 0 keeps it out of the energy equation and only WFVIS books
+        # it).  Without it a shock compresses the gas almost isentropically: the
+        # Rankine-Hugoniot entropy jump is missing (Sod: rho*R +6 %, p* -2.5 %) and the
+        # energy balance loses the dissipated kinetic energy.  False restores Radioss.
+        self.viscous_heating = True
         self.last_perm: np.ndarray | None = None
         self._ghost_of = np.zeros((self.images.n, 0), np.int64)
         self._sorted = np.zeros(0, np.uint8)
@@ -379,7 +392,8 @@ class CpuBackend:
         """Book the viscous work, then the conservative smoothing of the forces (2.10)."""
         dt12 = float(dt12)
         with numba.parallel_chunksize(CHUNK):
-            _book_work(state.wfvis, self.pvis, state.active, dt12)
+            _book_work(state.wfvis, self.pvis, state.active, dt12, state.eint, state.vol0,
+                       self.viscous_heating)
         if not self.use_cs or dt12 <= 0.0:
             return
         g = self._g(state)
