@@ -12,6 +12,18 @@ Ideal gas as ``/EOS/POLYNOMIAL``: P = (C4 + C5 mu) E with C4 = C5 = gamma - 1 an
 per unit initial volume gives P = (gamma - 1) rho e exactly; E0 = p / (gamma - 1) in each
 material.  Artificial viscosity qa = 2, qb = 1 (the starter defaults).
 
+Kernel correction Order 1 in both parts (set-up fix).  In a quasi-1-D tube the lattice
+deforms in x only, so it becomes anisotropic while h follows the density isotropically
+(h_1D = 0): in the expanded left gas (spacing 1.7 dx x dx x dx, h = 1.34 dx) the raw kernel
+(Order -1) gives d/dx of a linear field with a factor 0.80 (1.03 across), behind the shock
+(0.95 dx x 2 dx x 2 dx, h = 1.76 dx) 0.99 along and 0.94 across.  Both the continuity
+divergence and the pressure force are then 20 % short in the rarefaction, and the contact
+carries a spurious pressure jump: at N_L = 200 with Order -1, p* = 0.390 (+28 %),
+rho*L = 0.552, shock at 0.815, L1(rho) = 0.050.  Order 1 makes the gradient of a linear field
+exact on any cloud; with it (and the viscous heating of the backend) N_L = 200 gives
+p* = 0.3055, rho*L = 0.411 (-3.7 %, start-up heating at the contact), L1(rho) = 0.016.
+Order 0 (Shepard) does not help (N_L = 100: p* = 0.406).
+
 Resolution = number of left rows N_L = 0.5 / dx (the README's "400 left particles" is
 N_L = 400).  Reference: ``data/analytic/sod_exact_t0.2.csv``; star state p* = 0.30313,
 u* = 0.92745, rho*L = 0.42632, rho*R = 0.26557 (Toro Table 4.3), recomputed by
@@ -38,6 +50,7 @@ LEFT, RIGHT = (1.0, 0.0, 1.0), (0.125, 0.0, 0.1)
 X0, TEND = 0.5, 0.2
 WAVES = dict(head=0.2634, tail=0.4860, contact=0.6855, shock=0.8504)
 TOLERANCE = {"plateau": 0.02, "shock_h": 2.0, "L1(rho)": 1e-2}
+ORDER = 1  # kernel correction of both gases (module docstring)
 
 
 def gas_column(b: CaseBuilder, dx: float, x_left: tuple[float, float],
@@ -47,8 +60,8 @@ def gas_column(b: CaseBuilder, dx: float, x_left: tuple[float, float],
     eL = ideal_gas_eos(left[0], GAMMA, left[2] / (GAMMA - 1))
     eR = ideal_gas_eos(right[0], GAMMA, right[2] / (GAMMA - 1))
     mp = left[0] * dx**3
-    b.add_part(1, "left gas", mp, eL, 0.0, AV_SHOCK)
-    b.add_part(2, "right gas", right[0] * (2 * dx) ** 3, eR, 0.0, AV_SHOCK)
+    b.add_part(1, "left gas", mp, eL, 0.0, AV_SHOCK, order=ORDER)
+    b.add_part(2, "right gas", right[0] * (2 * dx) ** 3, eR, 0.0, AV_SHOCK, order=ORDER)
     if x_left[1] > x_left[0]:
         nL = int(round((x_left[1] - x_left[0]) / dx))
         b.add_particles(1, grid(centres(x_left[0], nL, dx), centres(0, 4, dx), centres(0, 4, dx)))
