@@ -40,6 +40,7 @@ CONVERGENCE = "profile L2 error"
 RHO0, H, U, RE = 1000.0, 0.1, 1.0, 50.0
 NU = U * H / RE
 C0 = 15.0
+START = {"inivel": True, "ramp": 0.0}   # start-up: fluid at U at t = 0; ramp time in H/U
 TOLERANCE = {"profile L2 error": 0.02, "dp/dx": 0.03, "mass rate": 0.005}
 
 
@@ -59,9 +60,17 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     b.add_part(1, "water", mp, water_eos(RHO0, C0), NU, AV_WATER)
     fluid = b.add_particles(1, fluid_block(0.0, L + 2 * h, nz, dx))
     channel_walls(b, H, dx, "TIED")
-    b.add_inivel((U, 0.0, 0.0), b.add_gene_group(fluid, "fluid"))
+    if START["inivel"]:
+        b.add_inivel((U, 0.0, 0.0), b.add_gene_group(fluid, "fluid"))
     dist = DIST_FACTOR * h
-    fct_u = b.constant_function(U, tstop, "inlet velocity")
+    t_ramp = START["ramp"] * H / U
+    if t_ramp > 0.0:
+        tr = np.linspace(0.0, t_ramp, 9)
+        fct_u = b.add_function(list(tr) + [10.0 * tstop],
+                               list(U * np.sin(0.5 * np.pi * tr / t_ramp) ** 2) + [U],
+                               "inlet velocity (ramp)")
+    else:
+        fct_u = b.constant_function(U, tstop, "inlet velocity")
     b.add_inlet(1, cross_section(0.0, nz, dx), (1.0, 0.0, 0.0), dx, dist, fct_u, RHO0,
                 vn_max=U)
     fct_p = b.constant_function(0.0, tstop, "outlet pressure")
