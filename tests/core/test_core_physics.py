@@ -1,0 +1,211 @@
+"""Acceptance tests of the SPH core (issue 3): hydrostatics, energy conservation, dam break,
+Sod shock tube, thread-count reproducibility.
+
+Every deck is written by the validation case generators (``radsph.validation.cases``) or by
+``CaseBuilder``; each test states which broken physics it would catch.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import radsph
+from radsph.cycle import Simulation
+from radsph.deck import read_deck
+from radsph.validation import metrics as mt
+from radsph.validation.cases import c1_hydrostatic, c2_dam_break, c3_sod
+from radsph.validation.cases._channel import column_walls
+from radsph.validation.cases._common import (
+    CaseBuilder,
+    centres,
+    estimate_dt,
+    grid,
+    h_of,
+    load_setup,
+)
+from radsph.validation.references import water_eos
+from radsph.validation.runner import run_case
+
+
+def _run(deck, **kw):
+    result = radsph.run(str(deck), write_outputs=True, **kw)
+    assert result.status == 0, result.reason
+    return result
+
+
+# --------------------------------------------------------------------------- C-1
+
+
+def test_hydrostatic_column_between_sphbcs_walls(tmp_path):
+    """C-1 (H/dx = 10, gravity ramped over 20 H/c0, run to 5 sqrt(H/g)): the mean pressure
+    of every layer below the top 3 is within 2 % of the exact column rho g (H - z) (the
+    barotropic column of the deck's EOS, within 0.25 % of rho0 g (H - z)).  A wrong force
+    factor, a missing ghost pressure or a wrong EOS shifts the bottom pressure by far more."""
+    res = 10
+    deck = c1_hydrostatic.write_deck(tmp_path, res)
+    result = _run(deck)
+    setup = c1_hydrostatic.build(res).meta
+    ref = c1_hydrostatic.reference(setup)
+    f = mt.active_fields(result.state)
+    z, p = f["x"][:, 2], f["p"]
+    dx = setup["dx"]
+    layer = np.round((z - 0.5 * dx) / dx).astype(int)
+    top = layer.max()
+    checked = 0
+    for k in range(0, top - 2):
+        sel = layer == k
+        zk = float(np.mean(z[sel]))
+        pk = float(np.mean(p[sel]))
+        p_ref = float(ref["column"].pressure(np.array([zk]))[0])
+        assert abs(pk - p_ref) <= 0.02 * p_ref, (k, zk, pk, p_ref)
+        # and against the plain rho0 g (H - z) of the issue (same 2 %)
+        assert abs(pk - 1000.0 * 9.81 * (ref["Hc"] - zk)) <= 0.02 * p_ref
+        checked += 1
+    assert checked >= 6
+    assert np.max(np.linalg.norm(f["v"], axis=1)) < 1e-2 * np.sqrt(9.81)
+
+
+# --------------------------------------------------------------------------- energy
+
+
+def _wave_sim(folder, n=48, ny=2, amplitude=1e-3):
+    """Water column (linear EOS, c0 = 10 m/s) of n x ny x ny particles between four SLIDE
+    planes, free ends (p = 0 at rest), qa = qb = 1e-6 (0 would mean the defaults), with a
+    right-going Gaussian acoustic pulse (u, rho' = rho0 u / c0 consistent)."""
+    dx = 1.0 / n
+    rho0, c0 = 1000.0, 10.0
+    b = CaseBuilder("W", "elastic wave", n)
+    b.add_part(1, "water", rho0 * dx**3, water_eos(rho0, c0, order=1), 0.0, (1e-6, 1e-6))
+    b.add_particles(1, grid(centres(0, n, dx), centres(0, ny, dx), centres(0, ny, dx)))
+    column_walls(b, ny * dx)
+    h = h_of(dx)
+    b.finish(10.0, dt_th=1.0, dt_est=estimate_dt(h, c0, (1e-6, 1e-6)), dx=dx, h=h, c0=c0)
+    deck = b.write(folder)
+    sim = Simulation(read_deck(str(deck)), folder, write_outputs=False)
+    s = sim.state
+    u = amplitude * c0 * np.exp(-(((s.x[:, 0] - 0.5) / 0.12) ** 2))
+    s.v[:, 0] = u
+    s.rho[:] = rho0 * (1.0 + u / c0)
+    # Radioss' step with qb ~ 0 is 0.9 h / c: the leapfrog is then at its stability edge
+    # (grid-scale modes grow); the /DT/SPHCEL factor 0.25 gives a clean energy balance
+    sim.dtfac = 0.25
+    return sim
+
+
+def _max_drift(sim, steps):
+    drift = 0.0
+    for _ in range(steps):
+        sim.step()
+        drift = max(drift, abs(sim.energy.error))
+    return drift
+
+
+def test_elastic_wave_conserves_total_energy(tmp_path):
+    """2,000 steps of an acoustic pulse without viscosity: |dE|/E0 < 1e-3 (the Radioss
+    energy error of the listing, ``sim.energy.error``)."""
+    sim = _wave_sim(tmp_path)
+    assert sim.energy.e0 == 0.0
+    drift = _max_drift(sim, 2000)
+    e = sim.energy
+    # the pulse has crossed the column several times and is still alive (EINT counts from
+    # the initial, already compressed state, so it may be negative)
+    assert sim.time > 10 * 1.0 / 10.0 * 0.5 and e.kinetic > 0.3 * e.e0
+    assert drift < 1e-3, drift
+
+
+def test_energy_balance_catches_a_force_factor_of_two(tmp_path):
+    """The same balance with the internal forces doubled: the error is far above 1e-3, so the
+    test above would catch a factor 2 in the force (or in the pressure)."""
+    sim = _wave_sim(tmp_path)
+    be = sim.backend
+    forces = be.forces
+
+    def doubled(state):
+        forces(state)
+        state.a *= 2.0
+
+    be.forces = doubled
+    assert _max_drift(sim, 300) > 1e-2
+
+
+# --------------------------------------------------------------------------- C-2
+
+
+def _front(result, setup):
+    m = c2_dam_break.measure(result, setup)
+    return m["T"], m["Z"]
+
+
+def _dam_break_errors(tmp_path, res, t_max):
+    folder = tmp_path / f"dam{res}"
+    deck = c2_dam_break.write_deck(folder, res)
+    setup = load_setup(folder)
+    tstop = t_max / c2_dam_break.t_scale()
+    result = _run(deck, tstop=tstop, out=str(folder))
+    T, Z = _front(result, setup)
+    ref = c2_dam_break.reference(setup)
+    errs = {}
+    for Tq in (1.0, 2.0, 3.0):
+        if Tq <= T.max() + 1e-9:
+            zr = float(np.interp(Tq, ref["T"], ref["Z"]))
+            errs[Tq] = (float(np.interp(Tq, T, Z)) - zr) / zr
+    return errs
+
+
+def test_small_dam_break_front(tmp_path):
+    """Martin & Moyce, a/dx = 10, to T = 1.05: the front Z = x_f/a at T = 1 is ahead of the
+    experiment (as WCSPH usually is, README C-2) by less than 25 %.  The validation-size run
+    (a/dx = 20) is 15-19 % ahead at T = 1-3 at present; 25 % leaves the coarse-resolution
+    margin and still fails for a column that does not collapse (Z stays 1, -25 % at T = 1)
+    or one driven by twice the gravity or pressure force."""
+    errs = _dam_break_errors(tmp_path, 10, 1.05)
+    assert 1.0 in errs
+    assert -0.05 < errs[1.0] < 0.25, errs
+
+
+@pytest.mark.long
+def test_dam_break_front_validation_size(tmp_path):
+    """Issue 3 acceptance: a/dx = 20, front within 10 % of the experiment at T = 1, 2, 3."""
+    errs = _dam_break_errors(tmp_path, 20, 3.05)
+    assert set(errs) == {1.0, 2.0, 3.0}
+    assert all(abs(e) <= 0.10 for e in errs.values()), errs
+
+
+# --------------------------------------------------------------------------- C-3
+
+
+def test_sod_density_l1_error(tmp_path):
+    """C-3 at its stated (default) resolution N_L = 200: L1(rho) against
+    ``sod_exact_t0.2.csv`` below 5 % (the issue bound), and the star pressure within 5 %
+    (p* was +28 % with the raw kernel on the quasi-1-D lattice)."""
+    res = c3_sod.RESOLUTIONS["default"][0]
+    rec = run_case(c3_sod, res, None, tmp_path)
+    assert rec.status == "ok", rec.status
+    rows = {r.quantity: r for r in rec.rows}
+    assert rows["L1(rho)"].measured < 0.05
+    assert rows["p* plateau"].error < 0.05
+    assert rows["shock position"].passed
+
+
+# --------------------------------------------------------------------------- threads
+
+
+@pytest.mark.parametrize("case", ["sod", "dam"])
+def test_one_and_two_threads_give_bit_identical_states(tmp_path, case):
+    """The same deck with numba 1 and 2 threads: x, v, rho, sig, eint, h identical bit for
+    bit (every kernel is a gather with a fixed summation order)."""
+    if case == "sod":
+        deck = c3_sod.write_deck(tmp_path / "deck", 25)
+        tstop = 0.05
+    else:
+        deck = c2_dam_break.write_deck(tmp_path / "deck", 6)
+        tstop = 0.3 / c2_dam_break.t_scale()
+    states = []
+    for threads in (1, 2):
+        r = _run(deck, threads=threads, tstop=tstop, out=str(tmp_path / f"t{threads}"))
+        assert r.cycles > 20
+        states.append(r.state)
+    a, b = states
+    for name in ("x", "v", "rho", "sig", "eint", "h"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
