@@ -365,3 +365,169 @@ def surface_distances(pts: np.ndarray, verts: np.ndarray, is_tri: np.ndarray):
     lo, hi = boxes(verts)
     pts = np.ascontiguousarray(pts, np.float64).reshape(-1, 3)
     return signed_distances(pts, np.ascontiguousarray(verts), np.asarray(is_tri, np.bool_), lo, hi)
+
+
+# ---------------------------------------------------------------------- bucketed search
+# ``signed_distances`` with a uniform grid of segment boxes.  For a point p and a reach R,
+# the candidates are the segments whose box is within R of p (box gap^2 <= R^2), visited in
+# ascending order exactly as the brute-force loop visits them.  When there is a candidate
+# and R^2 >= d_first^2 (1 + 2.1e-3), every segment outside R is one the brute-force loop
+# skips too (its box gap exceeds the running best), and the nearest box is among the
+# candidates (ties: the lowest index, as there): the result is the brute-force result, bit
+# for bit.  Otherwise the point falls back to the brute-force loop.
+
+GRID_MIN_SEGMENTS = 32   # below this the plain loop is as fast
+
+
+@njit(cache=True)
+def _build_grid(seg_lo, seg_hi, origin, cs, dims):
+    nseg = seg_lo.shape[0]
+    ncell = dims[0] * dims[1] * dims[2]
+    counts = np.zeros(ncell + 1, np.int64)
+    for pass_ in range(2):
+        if pass_ == 1:
+            for c in range(ncell):
+                counts[c + 1] += counts[c]
+            items = np.empty(counts[ncell], np.int64)
+            fill = counts[:ncell].copy()
+        for j in range(nseg):
+            i0 = min(max(int((seg_lo[j, 0] - origin[0]) / cs), 0), dims[0] - 1)
+            i1 = min(max(int((seg_hi[j, 0] - origin[0]) / cs), 0), dims[0] - 1)
+            j0 = min(max(int((seg_lo[j, 1] - origin[1]) / cs), 0), dims[1] - 1)
+            j1 = min(max(int((seg_hi[j, 1] - origin[1]) / cs), 0), dims[1] - 1)
+            k0 = min(max(int((seg_lo[j, 2] - origin[2]) / cs), 0), dims[2] - 1)
+            k1 = min(max(int((seg_hi[j, 2] - origin[2]) / cs), 0), dims[2] - 1)
+            for a in range(i0, i1 + 1):
+                for b in range(j0, j1 + 1):
+                    for c in range(k0, k1 + 1):
+                        cell = (a * dims[1] + b) * dims[2] + c
+                        if pass_ == 0:
+                            counts[cell + 1] += 1
+                        else:
+                            items[fill[cell]] = j
+                            fill[cell] += 1
+    return counts, items
+
+
+@njit(cache=True)
+def _distance_bucketed(px, py, pz, verts, is_tri, seg_lo, seg_hi, origin, cs, dims, start,
+                       items, reach):
+    r2 = reach * reach
+    lo_i = np.empty(3, np.int64)
+    hi_i = np.empty(3, np.int64)
+    p = (px, py, pz)
+    for ax in range(3):
+        lo_i[ax] = max(int(math.floor((p[ax] - reach - origin[ax]) / cs)), 0)
+        hi_i[ax] = min(int(math.floor((p[ax] + reach - origin[ax]) / cs)), dims[ax] - 1)
+    total = 0
+    for a in range(lo_i[0], hi_i[0] + 1):
+        for b in range(lo_i[1], hi_i[1] + 1):
+            for c in range(lo_i[2], hi_i[2] + 1):
+                cell = (a * dims[1] + b) * dims[2] + c
+                total += start[cell + 1] - start[cell]
+    if total == 0:
+        return _distance_to_surface(px, py, pz, verts, is_tri, seg_lo, seg_hi)
+    cand = np.empty(total, np.int64)
+    k = 0
+    for a in range(lo_i[0], hi_i[0] + 1):
+        for b in range(lo_i[1], hi_i[1] + 1):
+            for c in range(lo_i[2], hi_i[2] + 1):
+                cell = (a * dims[1] + b) * dims[2] + c
+                for q in range(start[cell], start[cell + 1]):
+                    j = items[q]
+                    if _box_gap2(px, py, pz, seg_lo, seg_hi, j) <= r2:
+                        cand[k] = j
+                        k += 1
+    if k == 0:
+        return _distance_to_surface(px, py, pz, verts, is_tri, seg_lo, seg_hi)
+    cand = np.unique(cand[:k])          # ascending, duplicates (multi-cell boxes) removed
+    first = cand[0]
+    gmin = np.inf
+    for q in range(cand.shape[0]):
+        g = _box_gap2(px, py, pz, seg_lo, seg_hi, cand[q])
+        if g < gmin:
+            gmin = g
+            first = cand[q]
+    best = _segment_distance(px, py, pz, verts[first], is_tri[first])
+    if best * best * (1.0 + 2.1e-3) > r2:
+        return _distance_to_surface(px, py, pz, verts, is_tri, seg_lo, seg_hi)
+    nx, ny, nz = _normal_tuple(verts[first])
+    for q in range(cand.shape[0]):
+        j = cand[q]
+        if j == first:
+            continue
+        ab = abs(best)
+        if _box_gap2(px, py, pz, seg_lo, seg_hi, j) > ab * ab * (1.0 + 2.1e-3):
+            continue
+        d = _segment_distance(px, py, pz, verts[j], is_tri[j])
+        ad = abs(d)
+        if ad < ab * (1.0 - 1e-3):
+            best = d
+            nx, ny, nz = _normal_tuple(verts[j])
+        elif ad <= ab * (1.0 + 1e-3):
+            mx, my, mz = _normal_tuple(verts[j])
+            nx, ny, nz = nx + mx, ny + my, nz + mz
+            if ad < ab:
+                best = d
+    nn = math.sqrt(nx * nx + ny * ny + nz * nz)
+    if nn > 0.0:
+        nx, ny, nz = nx / nn, ny / nn, nz / nn
+    return best, nx, ny, nz
+
+
+@njit(parallel=True, cache=True)
+def _bucketed_parallel(pts, verts, is_tri, seg_lo, seg_hi, origin, cs, dims, start, items,
+                       reach):
+    k = pts.shape[0]
+    d_out = np.full(k, FAR)
+    n_out = np.zeros((k, 3))
+    for i in prange(k):
+        d, nx, ny, nz = _distance_bucketed(pts[i, 0], pts[i, 1], pts[i, 2], verts, is_tri,
+                                           seg_lo, seg_hi, origin, cs, dims, start, items,
+                                           reach)
+        d_out[i] = d
+        n_out[i, 0] = nx
+        n_out[i, 1] = ny
+        n_out[i, 2] = nz
+    return d_out, n_out
+
+
+@njit(cache=True)
+def _bucketed_serial(pts, verts, is_tri, seg_lo, seg_hi, origin, cs, dims, start, items,
+                     reach):
+    k = pts.shape[0]
+    d_out = np.full(k, FAR)
+    n_out = np.zeros((k, 3))
+    for i in range(k):
+        d, nx, ny, nz = _distance_bucketed(pts[i, 0], pts[i, 1], pts[i, 2], verts, is_tri,
+                                           seg_lo, seg_hi, origin, cs, dims, start, items,
+                                           reach)
+        d_out[i] = d
+        n_out[i, 0] = nx
+        n_out[i, 1] = ny
+        n_out[i, 2] = nz
+    return d_out, n_out
+
+
+def signed_distances_bucketed(pts, verts, is_tri, seg_lo, seg_hi, reach: float):
+    """``signed_distances`` through a grid of the segment boxes (same result, see above).
+
+    ``reach``: the distance within which most points are expected to find the surface
+    (the zone ``Dist``); the grid cell is the larger of the largest segment extent and
+    ``reach``.  Points farther than about ``reach`` + one cell use the plain loop.
+    """
+    nseg = verts.shape[0]
+    if nseg < GRID_MIN_SEGMENTS or pts.shape[0] == 0:
+        return signed_distances(pts, verts, is_tri, seg_lo, seg_hi)
+    ext = float(np.max(seg_hi - seg_lo)) if nseg else 0.0
+    cs = max(ext, float(reach), 1e-30)
+    origin = seg_lo.min(axis=0)
+    span = seg_hi.max(axis=0) - origin
+    dims = np.maximum(np.floor(span / cs).astype(np.int64) + 1, 1)
+    while int(np.prod(dims)) > 4 * nseg + 64:       # keep the grid small for sparse surfaces
+        cs *= 2.0
+        dims = np.maximum(np.floor(span / cs).astype(np.int64) + 1, 1)
+    start, items = _build_grid(seg_lo, seg_hi, origin, cs, dims)
+    r = float(reach) + cs
+    kernel = _bucketed_parallel if pts.shape[0] * 64 >= PARALLEL_MIN_WORK else _bucketed_serial
+    return kernel(pts, verts, is_tri, seg_lo, seg_hi, origin, float(cs), dims, start, items, r)

@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from radsph.boundaries.inout.surfaces import FAR, boxes, signed_distances
+from radsph.boundaries.inout.surfaces import FAR, boxes, signed_distances_bucketed
 
 
 class Condition:
@@ -67,8 +67,10 @@ class Condition:
             rows = candidate_rows(state, self.part_index, verts, margin)
         pts = state.x[rows] if x is None else x
         lo, hi = boxes(verts)
-        d, n = signed_distances(np.ascontiguousarray(pts), np.ascontiguousarray(verts),
-                                np.ascontiguousarray(self.surface.is_tri), lo, hi)
+        d, n = signed_distances_bucketed(np.ascontiguousarray(pts),
+                                         np.ascontiguousarray(verts),
+                                         np.ascontiguousarray(self.surface.is_tri), lo, hi,
+                                         max(float(margin), 0.0))
         return rows, d, n
 
     def zone_rows(self, state) -> np.ndarray:
