@@ -154,8 +154,9 @@ def _dam_break_errors(tmp_path, res, t_max):
 
 
 def test_small_dam_break_front(tmp_path):
-    """Martin & Moyce, a/dx = 10, to T = 1.05: the front Z = x_f/a at T = 1 is ahead of the
-    experiment (as WCSPH usually is, README C-2) by less than 25 %.  The validation-size run
+    """Martin & Moyce, a/dx = 10, to T = 1.05 (+9.7 % at present): the front Z = x_f/a at
+    T = 1 is ahead of the experiment (as WCSPH usually is, README C-2) by less than 25 %.
+    The validation-size run
     (a/dx = 20) is 15-19 % ahead at T = 1-3 at present; 25 % leaves the coarse-resolution
     margin and still fails for a column that does not collapse (Z stays 1, -25 % at T = 1)
     or one driven by twice the gravity or pressure force."""
@@ -196,8 +197,8 @@ def test_one_and_two_threads_give_bit_identical_states(tmp_path, case):
     """The same deck with numba 1 and 2 threads: x, v, rho, sig, eint, h identical bit for
     bit (every kernel is a gather with a fixed summation order)."""
     if case == "sod":
-        deck = c3_sod.write_deck(tmp_path / "deck", 25)
-        tstop = 0.05
+        deck = c3_sod.write_deck(tmp_path / "deck", 40)
+        tstop = 0.2
     else:
         deck = c2_dam_break.write_deck(tmp_path / "deck", 6)
         tstop = 0.3 / c2_dam_break.t_scale()
