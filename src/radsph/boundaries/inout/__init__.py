@@ -237,13 +237,14 @@ class InOutSet:
             m_active=float(np.sum(state.mass[active])), m_initial=self.m_initial,
             m_injected=self.mass_injected, m_exited=self.mass_exited,
             n_injected=self.n_injected, n_exited=self.n_exited)
-        assert acc.n_active + acc.n_reserve == acc.n_total, (
-            f"particle accounting: {acc.n_active} active + {acc.n_reserve} reserve "
-            f"!= {acc.n_total} total")
+        if acc.n_active + acc.n_reserve != acc.n_total:  # explicit: also under python -O
+            raise AssertionError(f"particle accounting: {acc.n_active} active + "
+                                 f"{acc.n_reserve} reserve != {acc.n_total} total")
         scale = max(abs(acc.m_initial) + abs(acc.m_injected), 1e-300)
-        assert abs(acc.mass_error) <= rtol * scale, (
-            f"mass accounting: active {acc.m_active!r} != initial {acc.m_initial!r} + "
-            f"injected {acc.m_injected!r} - exited {acc.m_exited!r}")
+        if not abs(acc.mass_error) <= rtol * scale:
+            raise AssertionError(
+                f"mass accounting: active {acc.m_active!r} != initial {acc.m_initial!r} + "
+                f"injected {acc.m_injected!r} - exited {acc.m_exited!r}")
         return acc
 
     def listing_lines(self) -> list[str]:
