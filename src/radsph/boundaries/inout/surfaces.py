@@ -520,7 +520,7 @@ def signed_distances_bucketed(pts, verts, is_tri, seg_lo, seg_hi, reach: float):
     if nseg < GRID_MIN_SEGMENTS or pts.shape[0] == 0:
         return signed_distances(pts, verts, is_tri, seg_lo, seg_hi)
     ext = float(np.max(seg_hi - seg_lo)) if nseg else 0.0
-    cs = max(ext, float(reach), 1e-30)
+    cs = max(ext, 0.5 * float(reach), 1e-30)
     origin = seg_lo.min(axis=0)
     span = seg_hi.max(axis=0) - origin
     dims = np.maximum(np.floor(span / cs).astype(np.int64) + 1, 1)
@@ -528,6 +528,6 @@ def signed_distances_bucketed(pts, verts, is_tri, seg_lo, seg_hi, reach: float):
         cs *= 2.0
         dims = np.maximum(np.floor(span / cs).astype(np.int64) + 1, 1)
     start, items = _build_grid(seg_lo, seg_hi, origin, cs, dims)
-    r = float(reach) + cs
+    r = 1.5 * float(reach) + ext
     kernel = _bucketed_parallel if pts.shape[0] * 64 >= PARALLEL_MIN_WORK else _bucketed_serial
     return kernel(pts, verts, is_tri, seg_lo, seg_hi, origin, float(cs), dims, start, items, r)

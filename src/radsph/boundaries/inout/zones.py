@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from radsph.boundaries.inout.surfaces import FAR, boxes, signed_distances_bucketed
+from radsph.boundaries.inout.surfaces import FAR, boxes, signed_distances
 
 
 class Condition:
@@ -67,10 +67,8 @@ class Condition:
             rows = candidate_rows(state, self.part_index, verts, margin)
         pts = state.x[rows] if x is None else x
         lo, hi = boxes(verts)
-        d, n = signed_distances_bucketed(np.ascontiguousarray(pts),
-                                         np.ascontiguousarray(verts),
-                                         np.ascontiguousarray(self.surface.is_tri), lo, hi,
-                                         max(float(margin), 0.0))
+        d, n = signed_distances(np.ascontiguousarray(pts), np.ascontiguousarray(verts),
+                                np.ascontiguousarray(self.surface.is_tri), lo, hi)
         return rows, d, n
 
     def zone_rows(self, state) -> np.ndarray:
