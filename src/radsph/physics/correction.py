@@ -21,12 +21,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .kernel import kernel_self, kernel_w_dw
+from .kernel import FASTMATH, kernel_self, kernel_w_dw
 
 DET_MIN = 1e-8
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def correction_kernel(nbr_start, nbr, x, gx, gowner, h, vol, active, part, order_tab,
                       alpha, dalpha, bmat):
     n = x.shape[0]

@@ -21,10 +21,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .kernel import kernel_w_dw
+from .kernel import FASTMATH, kernel_w_dw
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def density_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho_old, vol_old, active,
                    alpha, dalpha, bmat, dt1, grad_v, divv, rotv, mumax, rho):
     """Because ``l^j = V_j u c^T`` (``u = v_j - v_i``, ``c`` = corrected gradient), the

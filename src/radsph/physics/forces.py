@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .kernel import kernel_w, kernel_w_dw
+from .kernel import FASTMATH, kernel_w, kernel_w_dw
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -127,7 +127,7 @@ def stab_tensor_kernel(sig, active, part, xi_tab, dpnear, rstab, sstab):
         sstab[i] = xi / (w1 * w1 * w1 * w1)
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c,
                   alpha, dalpha, bmat, has_b, sig, gdalpha, gb, gsig, part, qa_tab, qb_tab,
                   active, use_stab, rstab, grstab, sstab, force, pvis):

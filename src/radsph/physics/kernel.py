@@ -23,6 +23,13 @@ from numba import njit
 
 INV_PI = 1.0 / math.pi
 
+# LLVM fast-math flags of the neighbour-sum kernels: reassociation, fused multiply-add and
+# reciprocal approximation, but no "no NaN / no Inf" assumption (the NaN checks stay
+# valid).  The compiled loop body of a particle is the same whatever thread runs it, so
+# results stay bit-identical for any thread count and from run to run; they differ from
+# a strict-IEEE build only in the last bits.
+FASTMATH = {"reassoc", "contract", "arcp"}
+
 
 @njit(cache=True, inline="always", error_model="numpy")
 def kernel_w_dw(r, hij):

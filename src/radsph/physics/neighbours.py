@@ -22,6 +22,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from radsph.physics.kernel import FASTMATH
+
 MAX_CELLS_PER_PARTICLE = 4
 
 
@@ -203,7 +205,7 @@ def build_candidates(x, h, active, alpha, nneigh, ghost_of, gx, gowner, grid=Non
 # --------------------------------------------------------------------------- classification
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def classify_pass(cand_start, cand, x, h, active, gx, gowner, lneigh, slot, count, hred,
                   dpnear, want_dp):
     """True neighbours of each active row, written into its candidate slots

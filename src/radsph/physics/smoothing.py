@@ -15,10 +15,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .kernel import kernel_w
+from .kernel import FASTMATH, kernel_w
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def smoothing_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, alpha, active, part,
                      order_tab, acs_tab, f_in, gf, dt12, force):
     n = x.shape[0]
