@@ -69,27 +69,30 @@ def test_hydrostatic_column_between_sphbcs_walls(tmp_path):
 # --------------------------------------------------------------------------- energy
 
 
-def _wave_sim(folder, n=48, ny=2, amplitude=1e-3):
-    """Water column (linear EOS, c0 = 10 m/s) of n x ny x ny particles between four SLIDE
-    planes, free ends (p = 0 at rest), qa = qb = 1e-6 (0 would mean the defaults), with a
-    right-going Gaussian acoustic pulse (u, rho' = rho0 u / c0 consistent)."""
+def _wave_sim(folder, n=48, ny=2, amplitude=1e-3, end_walls=False, width=0.12, dtfac=0.25):
+    """Water column (linear EOS, c0 = 10 m/s) of length 1 m, n x ny x ny particles between
+    four SLIDE planes, free ends (p = 0 at rest) or SLIDE end walls, qa = qb = 1e-6 (0 would
+    mean the defaults), with a right-going Gaussian acoustic pulse of 1/e half-width
+    ``width`` (u, rho' = rho0 u / c0 consistent)."""
     dx = 1.0 / n
     rho0, c0 = 1000.0, 10.0
     b = CaseBuilder("W", "elastic wave", n)
     b.add_part(1, "water", rho0 * dx**3, water_eos(rho0, c0, order=1), 0.0, (1e-6, 1e-6))
     b.add_particles(1, grid(centres(0, n, dx), centres(0, ny, dx), centres(0, ny, dx)))
     column_walls(b, ny * dx)
+    if end_walls:
+        b.add_plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), "SLIDE", "end x=0")
+        b.add_plane((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), "SLIDE", "end x=1")
     h = h_of(dx)
     b.finish(10.0, dt_th=1.0, dt_est=estimate_dt(h, c0, (1e-6, 1e-6)), dx=dx, h=h, c0=c0)
     deck = b.write(folder)
     sim = Simulation(read_deck(str(deck)), folder, write_outputs=False)
     s = sim.state
-    u = amplitude * c0 * np.exp(-(((s.x[:, 0] - 0.5) / 0.12) ** 2))
+    u = amplitude * c0 * np.exp(-(((s.x[:, 0] - 0.5) / width) ** 2))
     s.v[:, 0] = u
     s.rho[:] = rho0 * (1.0 + u / c0)
-    # Radioss' step with qb ~ 0 is 0.9 h / c: the leapfrog is then at its stability edge
-    # (grid-scale modes grow); the /DT/SPHCEL factor 0.25 gives a clean energy balance
-    sim.dtfac = 0.25
+    # the free-end pulse runs with the /DT/SPHCEL factor 0.25; the wall test below at 0.9
+    sim.dtfac = dtfac
     return sim
 
 
@@ -112,6 +115,36 @@ def test_elastic_wave_conserves_total_energy(tmp_path):
     # the initial, already compressed state, so it may be negative)
     assert sim.time > 10 * 1.0 / 10.0 * 0.5 and e.kinetic > 0.3 * e.e0
     assert drift < 1e-3, drift
+
+
+def test_wave_between_slide_walls_conserves_energy(tmp_path):
+    """A Mach 1e-3 pulse bouncing between two SLIDE end walls (20 reflections), 2,000 steps at
+    the default step factor 0.9, with the time-centred density: |dE|/E0 < 1e-3 at every step.  With the velocity gradient
+    on the end-of-step positions (Radioss, ``centred_density = False``) the error grows by
+    Mach x DT per reflection and reaches 8e-3 here (a standing wave gains 110 %); the
+    time-centred density (density.py) leaves 4e-4 of drift plus the leapfrog's bounded
+    oscillation of the listed kinetic energy while a pulse is stopped at a wall,
+    ~ (c DT / width)^2 / 4 (a wide pulse on a fine column keeps it small)."""
+    sim = _wave_sim(tmp_path, n=96, end_walls=True, width=0.25, dtfac=0.9)
+    sim.backend.centred_density = True   # opt-in (backend.py: the Sod star state moves)
+    drift = _max_drift(sim, 2000)
+    assert sim.time > 2.0   # 21 wall reflections
+    assert sim.energy.kinetic > 0.3 * sim.energy.e0
+    assert drift < 1e-3, drift
+
+
+def test_wall_energy_test_catches_the_end_of_step_density(tmp_path):
+    """The same pulse with Radioss' end-of-step geometry for the density, 700 steps: the
+    energy error is already above the 1e-3 bound (so the test above watches the centring)."""
+    sim = _wave_sim(tmp_path, n=96, end_walls=True, width=0.25, dtfac=0.9)
+    sim.backend.centred_density = False
+    assert abs(_run_to_error(sim, 700)) > 1.5e-3
+
+
+def _run_to_error(sim, steps):
+    for _ in range(steps):
+        sim.step()
+    return sim.energy.error
 
 
 def test_energy_balance_catches_a_force_factor_of_two(tmp_path):

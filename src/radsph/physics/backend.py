@@ -113,7 +113,9 @@ class CpuBackend:
       (``r < h_i + h_j``, active), reduces h of rows with more than ``Lneigh`` neighbours.
     * ``update_ghosts(state)``: ghost x and v from their owners.
     * ``correction(state)``: alpha, dalpha, B (Order -1/0/1), mirrored onto the ghosts.
-    * ``density(state, dt1)``: ``rho_old = rho``; grad_v, divv, rotv, mumax; continuity rho.
+    * ``density(state, dt1)``: ``rho_old = rho``; grad_v, divv, rotv, mumax; continuity rho,
+      on ``x^n`` with Radioss' midpoint term, or with ``centred_density = True`` on the
+      midpoint positions ``x - DT1/2 v`` (density.py docstring).
     * ``material(state, dt1)``: deviatoric stress (LAW6/LAW1/LAW3), energy-implicit EOS,
       ``eint``, ``sig``, ``c``.
     * ``mirror_ghost_stress(state)``: ghost stress (call after the outlet pressure).
@@ -146,6 +148,14 @@ class CpuBackend:
         # Rankine-Hugoniot entropy jump is missing (Sod: rho*R +6 %, p* -2.5 %) and the
         # energy balance loses the dissipated kinetic energy.  False restores Radioss.
         self.viscous_heating = True
+        # time-centred density (opt-in): the velocity gradient of the cycle is taken on the
+        # midpoint positions x^{n-1/2} = x^n - DT1/2 v^{n-1/2} (kernel correction recomputed
+        # there), without Radioss' per-pair midpoint term (density.py docstring).  It removes
+        # the energy gain ~ Mach x DT of waves stopped at SLIDE walls, but moves the Sod
+        # star state (p* -7.4 %, rho*L -10.6 % against 0.6 % / 3.9 %), so the default stays
+        # Radioss' end-of-step geometry with -(DT1/2) l^T l until that is understood.
+        self.centred_density = False
+        self._gxmid = np.zeros((0, 3))
         self.last_perm: np.ndarray | None = None
         self._ghost_of = np.zeros((self.images.n, 0), np.int64)
         self._sorted = np.zeros(0, np.uint8)
@@ -204,6 +214,10 @@ class CpuBackend:
         self._sstab = np.zeros(n)
         self._hit = np.zeros(n, np.int64)
         self._vol = np.zeros(n)
+        self._xmid = np.zeros((n, 3))
+        self._alpha_mid = np.zeros(n)
+        self._dalpha_mid = np.zeros((n, 3))
+        self._b_mid = np.zeros((n, 9))
         self._nbr_start = np.zeros(n + 1, np.int64)
         self._sw = np.zeros(n)
         self._has_b = np.zeros(n, np.uint8)
@@ -332,11 +346,29 @@ class CpuBackend:
         state.rho_old[:] = state.rho
         with numba.parallel_chunksize(CHUNK):
             volume(state.mass, state.rho_old, state.active, self._vol)
+        dt1 = float(dt1)
+        if self.centred_density:   # midpoint geometry x^{n-1/2} (density.py docstring)
+            xm = self._xmid
+            np.multiply(state.v, -0.5 * dt1, out=xm)
+            xm += state.x
+            if self._gxmid.shape[0] != g.n:
+                self._gxmid = np.zeros((g.n, 3))
+            gxm = self._gxmid
+            if g.n:
+                gh.ghost_positions(xm, g.owner, g.plane, self.images.A, self.images.b, gxm)
+            half = 0.0
+            # the kernel correction on the same geometry (Order 0/1 exactness at x^{n-1/2})
+            al, dal, bm = self._alpha_mid, self._dalpha_mid, self._b_mid
+            with numba.parallel_chunksize(CHUNK):
+                correction_kernel(nb.nbr_start, nb.nbr, xm, gxm, g.owner, state.h, self._vol,
+                                  state.active, state.part, self.order_tab, al, dal, bm)
+        else:                      # Radioss: end-of-step geometry and its midpoint term
+            xm, gxm, half = state.x, g.x, 0.5 * dt1
+            al, dal, bm = state.alpha, state.dalpha, state.B
         with numba.parallel_chunksize(CHUNK):
-            density_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
-                           state.rho_old, self._vol, state.active, state.alpha, state.dalpha,
-                           state.B, float(dt1), state.grad_v, state.divv, state.rotv, state.mumax,
-                           state.rho)
+            density_kernel(nb.nbr_start, nb.nbr, xm, state.v, gxm, g.v, g.owner, state.h,
+                           state.rho_old, self._vol, state.active, al, dal, bm, dt1, half,
+                           state.grad_v, state.divv, state.rotv, state.mumax, state.rho)
 
     def material(self, state: ParticleState, dt1: float) -> None:
         """Stress, energy-implicit EOS, eint and sound speed (2.8)."""

@@ -1,17 +1,32 @@
-"""Velocity gradient with the midpoint correction, div v, |rot v|, mu_max and the
-continuity density (radioss_sph_inout.md 2.7; ghosts: radioss_walls_outputs.md 1.5).
+"""Velocity gradient, div v, |rot v|, mu_max and the continuity density
+(radioss_sph_inout.md 2.7; ghosts: radioss_walls_outputs.md 1.5).
 
 For every active ``i`` and true neighbour ``j`` (ghost ``j'``: mirrored x and v), with
 ``V_j = m_j / rho_j^old`` and the corrected gradient of ``i``
 ``G = alpha_i g + W grad alpha_i + B_i g`` (``g = grad_i W_ij``, ``h_ij = (h_i + h_j)/2``):
 
     l^j_ab = V_j (v_j - v_i)_a G_b
-    E^j_ab = l^j_ab - (DT1/2) sum_k l^j_ka l^j_kb                 (per pair, then summed)
+    E^j_ab = l^j_ab - half sum_k l^j_ka l^j_kb                    (per pair, then summed)
     grad_v = sum_j E^j   in the order xx yy zz xy yz xz yx zy zx  (E_ab ~ dv_a/dx_b) [1/T]
     div v  = E_xx + E_yy + E_zz                                            [1/T]
     |rot v| = |sum_j V_j (v_i - v_j) x G|                                  [1/T]
     mu_max = max(0, max_j -h_ij (v_i - v_j).(x_i - x_j)/(r^2 + 0.01 h_ij^2))   [L/T]
     rho_new = max(1e-20, rho_old (1 - div v DT1))                          [M L^-3]
+
+Time centring.  Radioss (the backend default) passes ``x = x^n`` and ``half = DT1/2``.
+The velocity ``v^{n-1/2}`` acts over the interval [t^{n-1}, t^n]; with
+``CpuBackend.centred_density = True`` (a deviation from Radioss) the backend passes the
+midpoint positions ``x^{n-1/2} = x^n - (DT1/2) v^{n-1/2}`` (ghosts: the mirror of the
+owners' midpoint positions) and ``half = 0``: the strain rate, hence the density and the
+internal-energy increment, is then centred like the leapfrog force work, and the scheme
+conserves energy to second order in DT.  With the end-of-step geometry the energy error
+grows like Mach x DT per unit time wherever a wave is stopped (a SLIDE wall, two colliding
+pulses): an acoustic pulse of Mach 1e-3 (1e-2) between two SLIDE walls gained 3.1e-2
+(0.13) of its energy in 2,000 (500) steps at DTFAC 0.9.  Radioss' per-pair term
+``-(DT1/2) l^T l`` is a second-order kinematic correction for the end-of-step geometry;
+with centred geometry it is redundant, and because it is a sum of squares per pair it
+biases div v towards compression (2.7e-3 of energy gained over the same 2,000 steps).
+Open: the centred variant moves the Sod star state (p* -7.4 %), hence not the default.
 
 ``vol_old`` = m/rho_old is passed precomputed.
 """
@@ -26,13 +41,13 @@ from .kernel import FASTMATH, kernel_w_dw
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def density_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho_old, vol_old, active,
-                   alpha, dalpha, bmat, dt1, grad_v, divv, rotv, mumax, rho):
+                   alpha, dalpha, bmat, dt1, half, grad_v, divv, rotv, mumax, rho):
     """Because ``l^j = V_j u c^T`` (``u = v_j - v_i``, ``c`` = corrected gradient), the
     midpoint term is ``sum_k l_ka l_kb = V_j^2 |u|^2 c_a c_b``: the kernel accumulates
-    ``A = sum V u c^T`` and the symmetric ``S = sum (DT1/2) V^2 |u|^2 c c^T`` and returns
-    ``E = A - S``; ``rot v`` is the axial vector of ``A``'s antisymmetric part."""
+    ``A = sum V u c^T`` and the symmetric ``S = sum half V^2 |u|^2 c c^T`` and returns
+    ``E = A - S``; ``rot v`` is the axial vector of ``A``'s antisymmetric part.
+    ``half`` = DT1/2 gives Radioss' midpoint term, 0 none (module docstring)."""
     n = x.shape[0]
-    half = 0.5 * dt1
     for i in prange(n):
         if active[i] != 1:
             continue
