@@ -35,13 +35,14 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
     "C-2-base-20": {q: "surge front 12-17 % ahead of the experiment (issue 3)"
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
+    "OB-5-base-10": {q: "profile too flat, dp/dx 7x the Poiseuille value at H/dx = 10 "
+                        "(artificial viscosity as large as nu; issues 4 and 7)"
+                     for q in ("profile L2 error", "dp/dx")},
     "C-3-base-200": {"rho*L plateau": "-3.9 %: start-up heating at the contact, no "
                                       "artificial conductivity (issue 3)"},
 }
 # Cases whose run does not complete today (solver stop); the test is an expected failure.
 KNOWN_RUN_FAILURES: dict[str, str] = {
-    "OB-5-base-10": "unstable next to TIED walls: ghost velocity -v enters the continuity "
-                    "equation at the inlet/outlet corners (issue 4)",
     "OB-8-base-10": "stops near the outlets (null diameter / NaN of injected particles) "
                     "(issue 4)",
 }

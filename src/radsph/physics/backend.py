@@ -142,6 +142,8 @@ class CpuBackend:
         # body-force acceleration (gravity) for the hydrostatic ghost pressure; set by
         # the cycle each step (zero: plain mirror ghosts)
         self.body_force = np.zeros(3)
+        self.has_tied = bool(np.any(self.planes.tied))
+        self._gv_slip = np.zeros((0, 3))
         # viscous heating: the artificial-viscosity work goes into EINT (a deviation from
         # Radioss, where QVIS = 0 keeps it out of the energy equation and only WFVIS books
         # it).  Without it a shock compresses the gas almost isentropically: the
@@ -204,6 +206,7 @@ class CpuBackend:
             return
         self._n = n
         self.pvis = np.zeros(n)
+        self._grad_tied = np.zeros((n, 9))
         self.dpnear = np.zeros(n)
         self.dt_particle = np.full(n, np.inf)
         self._count = np.zeros(n, np.int64)
@@ -318,6 +321,24 @@ class CpuBackend:
         im = self.images
         gh.ghost_positions(state.x, g.owner, g.plane, im.A, im.b, g.x)
         gh.ghost_vectors(state.v, g.owner, g.plane, im.T, g.v)
+        if self.has_tied:
+            if self._gv_slip.shape[0] != g.n:
+                self._gv_slip = np.zeros((g.n, 3))
+            gh.ghost_vectors(state.v, g.owner, g.plane, im.A, self._gv_slip)
+
+    def _ghost_v_kinematic(self, state: ParticleState) -> np.ndarray:
+        """Ghost velocities for div v, density and the artificial viscosity.
+
+        A TIED wall is no-slip for the viscous stress only (ghost velocity -v in the
+        velocity gradient that builds the deviatoric stress).  For the continuity equation
+        and the artificial viscosity the ghost carries the mirrored velocity R v, as at a
+        SLIDE wall: with -v the tangential flow along the wall, (v' - v_i).grad W =
+        -2 u.grad W, cancels only between ghosts on both sides, so it makes a false
+        compression wherever the fluid stops along the wall (inlet and outlet corners)
+        and the run becomes unstable (beyond Radioss).
+        """
+        g = self._g(state)
+        return self._gv_slip if self.has_tied and self._gv_slip.shape[0] == g.n else g.v
 
     # ------------------------------------------------------------------ physics
     def correction(self, state: ParticleState) -> None:
@@ -365,10 +386,18 @@ class CpuBackend:
         else:                      # Radioss: end-of-step geometry and its midpoint term
             xm, gxm, half = state.x, g.x, 0.5 * dt1
             al, dal, bm = state.alpha, state.dalpha, state.B
+        gv_kin = self._ghost_v_kinematic(state)
         with numba.parallel_chunksize(CHUNK):
-            density_kernel(nb.nbr_start, nb.nbr, xm, state.v, gxm, g.v, g.owner, state.h,
+            if gv_kin is not g.v:  # TIED walls: velocity gradient of the stress with -v
+                density_kernel(nb.nbr_start, nb.nbr, xm, state.v, gxm, g.v, g.owner, state.h,
+                               state.rho_old, self._vol, state.active, al, dal, bm, dt1, half,
+                               state.grad_v, state.divv, state.rotv, state.mumax, state.rho)
+                self._grad_tied[:] = state.grad_v
+            density_kernel(nb.nbr_start, nb.nbr, xm, state.v, gxm, gv_kin, g.owner, state.h,
                            state.rho_old, self._vol, state.active, al, dal, bm, dt1, half,
                            state.grad_v, state.divv, state.rotv, state.mumax, state.rho)
+            if gv_kin is not g.v:
+                state.grad_v[:] = self._grad_tied
 
     def material(self, state: ParticleState, dt1: float) -> None:
         """Stress, energy-implicit EOS, eint and sound speed (2.8)."""
@@ -402,7 +431,8 @@ class CpuBackend:
             switch_and_volume(state.mass, state.rho, state.divv, state.rotv, state.active,
                               self._vol, self._sw)
         with numba.parallel_chunksize(CHUNK):
-            forces_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
+            forces_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x,
+                          self._ghost_v_kinematic(state), g.owner, state.h,
                           state.rho, state.mass, self._vol, self._sw, state.c, state.alpha,
                           state.dalpha, state.B, self._has_b, state.sig, g.dalpha, g.B, g.sig,
                           state.part, self.qa_tab, self.qb_tab, state.active, self.use_stab,
