@@ -56,7 +56,7 @@ class Units:
         return self.fac_m**m * self.fac_l**l * self.fac_t**t
 
 
-# --------------------------------------------------------------------------- parts, props, materials
+# ----------------------------------------------------------------- parts, props, materials
 
 
 @dataclass
@@ -183,7 +183,7 @@ class Material:
         return 0.0
 
 
-# --------------------------------------------------------------------------- functions, groups, surfaces
+# ----------------------------------------------------------------- functions, groups, surfaces
 
 
 @dataclass
@@ -222,7 +222,7 @@ class Surface:
     where: Where = field(default_factory=Where)
 
 
-# --------------------------------------------------------------------------- SPH particles, reserve, inout
+# ----------------------------------------------------------------- SPH particles, reserve, inout
 
 
 @dataclass

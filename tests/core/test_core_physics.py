@@ -119,12 +119,12 @@ def test_elastic_wave_conserves_total_energy(tmp_path):
 
 def test_wave_between_slide_walls_conserves_energy(tmp_path):
     """A Mach 1e-3 pulse bouncing between two SLIDE end walls (20 reflections), 2,000 steps at
-    the default step factor 0.9, with the time-centred density: |dE|/E0 < 1e-3 at every step.  With the velocity gradient
-    on the end-of-step positions (Radioss, ``centred_density = False``) the error grows by
-    Mach x DT per reflection and reaches 8e-3 here (a standing wave gains 110 %); the
-    time-centred density (density.py) leaves 4e-4 of drift plus the leapfrog's bounded
-    oscillation of the listed kinetic energy while a pulse is stopped at a wall,
-    ~ (c DT / width)^2 / 4 (a wide pulse on a fine column keeps it small)."""
+    the default step factor 0.9, with the time-centred density: |dE|/E0 < 1e-3 at every step.
+    With the velocity gradient on the end-of-step positions (Radioss, ``centred_density =
+    False``) the error grows by Mach x DT per reflection and reaches 8e-3 here (a standing
+    wave gains 110 %); the time-centred density (density.py) leaves 4e-4 of drift plus the
+    leapfrog's bounded oscillation of the listed kinetic energy while a pulse is stopped at a
+    wall, ~ (c DT / width)^2 / 4 (a wide pulse on a fine column keeps it small)."""
     sim = _wave_sim(tmp_path, n=96, end_walls=True, width=0.25, dtfac=0.9)
     sim.backend.centred_density = True   # opt-in (backend.py: the Sod star state moves)
     drift = _max_drift(sim, 2000)
