@@ -44,3 +44,13 @@ def test_plot_command(run_dir, tmp_path, capsys):
 def test_flow_rate():
     t = np.linspace(0.0, 1.0, 11)
     np.testing.assert_allclose(flow_rate(t, 3.0 * t + 1.0), 3.0)
+
+
+def test_flow_rate_of_particle_steps_reads_as_the_mean_flow():
+    """A cumulated mass that jumps by one particle mass every 10 records (2 kg/s) must not
+    read as spikes: the windowed rate stays within 20 % of 2 kg/s away from the ends."""
+    t = np.linspace(0.0, 1.5, 1501)
+    m = 0.02 * np.floor(t / 0.01)
+    rate = flow_rate(t, m)
+    inner = (t > 0.1) & (t < 1.4)
+    assert np.all(np.abs(rate[inner] - 2.0) < 0.4)

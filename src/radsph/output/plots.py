@@ -103,15 +103,25 @@ def flow_groups(header: list[str]) -> dict[int, list[tuple[int, str]]]:
     return groups
 
 
-def flow_rate(t: np.ndarray, m: np.ndarray) -> np.ndarray:
-    """Time derivative of the cumulated mass (centred differences, one-sided at the ends)."""
+def flow_rate(t: np.ndarray, m: np.ndarray, window: float | None = None) -> np.ndarray:
+    """Time derivative of the cumulated mass, averaged over a sliding window [M/T].
+
+    rate(t) = (m(t + W/2) - m(t - W/2)) / W, with m linearly interpolated and the window
+    shrunk at the ends; W defaults to 1/50 of the recorded span, so that the rate of a
+    cumulated mass that grows particle by particle reads as a flow, not as spikes.
+    """
     if t.size < 2:
         return np.zeros_like(m)
     tt, idx = np.unique(t, return_index=True)
     if tt.size < 2:
         return np.zeros_like(m)
-    rate_u = np.gradient(m[idx], tt)
-    return np.interp(t, tt, rate_u)
+    mm = m[idx]
+    w = (tt[-1] - tt[0]) / 50.0 if window is None else float(window)
+    w = max(w, float(np.min(np.diff(tt))))
+    lo = np.clip(t - 0.5 * w, tt[0], tt[-1])
+    hi = np.clip(t + 0.5 * w, tt[0], tt[-1])
+    span = np.maximum(hi - lo, 1e-300)
+    return (np.interp(hi, tt, mm) - np.interp(lo, tt, mm)) / span
 
 
 def plot_run(csv_path, out_dir) -> list[str]:
