@@ -47,10 +47,11 @@ def test_flow_rate():
 
 
 def test_flow_rate_of_particle_steps_reads_as_the_mean_flow():
-    """A cumulated mass that jumps by one particle mass every 10 records (2 kg/s) must not
-    read as spikes: the windowed rate stays within 20 % of 2 kg/s away from the ends."""
-    t = np.linspace(0.0, 1.5, 1501)
-    m = 0.02 * np.floor(t / 0.01)
+    """A cumulated mass that jumps by one particle mass (0.004 kg every 2 ms: 2 kg/s) must
+    not read as spikes: the windowed rate (15 particles wide) stays within 20 % of 2 kg/s
+    away from the ends, where the raw centred difference would swing from 0 to 20 kg/s."""
+    t = np.linspace(0.0, 1.5, 7501)
+    m = 0.004 * np.floor(t / 0.002 + 1e-9)
     rate = flow_rate(t, m)
     inner = (t > 0.1) & (t < 1.4)
     assert np.all(np.abs(rate[inner] - 2.0) < 0.4)
