@@ -204,3 +204,21 @@ def test_gather_records_match_per_array_kernels(order, tied):
     for k, ref in results[0].items():
         scale = np.abs(ref).max()
         assert np.max(np.abs(results[1][k] - ref)) <= 1e-12 * scale, k
+
+
+@pytest.mark.parametrize("order", [-1, 0])
+def test_force_record_shortcuts_match_the_general_copy(order):
+    """The force kernel copies fewer neighbour fields for a fluid with one qa, qb (spherical
+    stress, the particle's own qa, qb) and for Order -1 (alpha = 1): the forces equal those
+    of the full copy to rounding."""
+    results = []
+    for shortcuts in (True, False):
+        st, be = _cloud(order=order)
+        if not shortcuts:
+            be.uniform_q = be._fluid_only = False
+            be.any_correction = True
+        _cycle(st, be)
+        results.append({"a": st.a.copy(), "pvis": be.pvis.copy(), "pmv": be.pmv.copy()})
+    assert np.any(results[0]["pvis"] < 0.0) and np.any(results[0]["pmv"] < 0.0)
+    for k, ref in results[0].items():
+        assert np.max(np.abs(results[1][k] - ref)) <= 1e-12 * np.abs(ref).max(), k

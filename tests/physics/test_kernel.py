@@ -6,16 +6,28 @@ from numba import njit
 from sph_cases import lattice, make_state
 
 from radsph.physics.backend import CpuBackend
-from radsph.physics.kernel import dw_over_r_numpy, kernel_w_dw, w_numpy
+from radsph.physics.kernel import dw_over_r_numpy, kernel_w_dw, kernel_w_dw_flat, w_numpy
 
 
 @njit(cache=True)
-def _eval(r, hij):
+def _eval(r, hij, flat=False):
     w = np.empty(r.shape[0])
     d = np.empty(r.shape[0])
     for k in range(r.shape[0]):
-        w[k], d[k] = kernel_w_dw(r[k], hij)
+        w[k], d[k] = kernel_w_dw_flat(r[k], hij) if flat else kernel_w_dw(r[k], hij)
     return w, d
+
+
+def test_branch_free_kernel_equals_the_piecewise_one():
+    """The SIMD form of the pair loops (kernel_w_dw_flat) is the same function: W and W'/r
+    agree to rounding on the whole support, across both breakpoints, and vanish beyond 2H."""
+    hij = 0.7
+    r = np.concatenate([np.linspace(1e-9, 2.2 * hij, 4001), [hij, 2 * hij]])
+    w, d = _eval(r, hij)
+    wf, df = _eval(r, hij, flat=True)
+    assert np.max(np.abs(wf - w)) <= 1e-14 * np.abs(w).max()
+    assert np.max(np.abs(df - d)) <= 1e-14 * np.abs(d).max()
+    assert np.all(wf[r > 2 * hij] == 0.0) and np.all(df[r > 2 * hij] == 0.0)
 
 
 @pytest.mark.parametrize("hij", [0.37, 1.0, 2.5])

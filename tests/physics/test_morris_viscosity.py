@@ -2,7 +2,9 @@
 
 * ``morris_viscosity = False`` gives Radioss' operator: the forces, stresses and energies of
   a few cycles equal those recorded (``data/radioss_viscous_ref.npz``) with the code before
-  the Morris term existed (regression guard; regenerate only from that code).
+  the Morris term existed (regression guard; regenerate only from that code), to 1e-12 of
+  each field's largest value: the pair sums were since rewritten as SIMD loops, which
+  changes their rounding (measured: at most 4e-14).
 * With it on: the pair forces conserve momentum without walls, the viscous power is booked
   as heat, and a decaying shear wave loses kinetic energy at the analytic viscous rate
   ``exp(-2 nu k^2 t)`` while the total energy stays constant.
@@ -70,12 +72,13 @@ def _write_reference():   # run with the Radioss operator only (before the Morri
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_morris_off_is_radioss_operator(name):
-    """``morris_viscosity = False``: bit-identical to the Radioss operator before the change
+    """``morris_viscosity = False``: the Radioss operator before the change to rounding
     (records path Order -1/0, per-array path Order 1 and Xi_Stab, TIED and SLIDE ghosts)."""
     ref = np.load(REF)
     out = _steps(*_cloud(*CASES[name], morris=False))
     for k in KEYS:
-        assert np.array_equal(out[k], ref[f"{name}/{k}"]), k
+        r = ref[f"{name}/{k}"]
+        assert np.abs(out[k] - r).max() <= 1e-12 * np.abs(r).max(), k
 
 
 def test_morris_on_changes_the_viscous_force():

@@ -35,18 +35,23 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
     "OB-5-base-10": {
         "profile L2 error": "0.076 with the Morris viscous force (0.18 with Radioss' nested "
                             "gradient); tolerance stated for H/dx = 40 (issue 7)",
-        "dp/dx": "+28 % (acoustic standing wave in the window, wall slip; issue 7)"},
+        "dp/dx": "+28 % (acoustic standing wave in the window, wall slip; issue 7)",
+        "mass rate outlet": "0.2 % to 0.7 % high with rounding-level changes of the solver: "
+                            "the outlet rate swings between 1.96 and 2.10 over 0.2 s windows "
+                            "while the inlet gives 1.993-1.998, so its mean over the 0.6 s "
+                            "window of the default run is not resolved to 0.5 % (issue 7)"},
     "C-2-base-20": {q: "surge front 12-17 % ahead of the experiment: a constant time lag "
                        "of 0.30 in T built up while the experiment's gate opens, front "
                        "speed within 1.6 % (issue 3)"
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
     "OB-8-base-10": {
-        "force per unit width [N/m]": "+16 %, one final state instead of a time average; "
-                                      "b/dx = 10 (issue 7)",
-        "flux right outlet": "-8 % of Q/2 over the last 10 b/V, cause not traced (issue 7)",
-        "flux left outlet": "-23 % of Q/2, asymmetric with the right one, cause not traced "
-                            "(issue 7)"},
+        "force per unit width [N/m]": "+21 % as the mean of 20 frames over the last 10 b/V "
+                                      "at b/dx = 10 (single final states gave +0.3 % to "
+                                      "+16 %); cause not traced (issue 7)",
+        "flux right outlet": "-4 % of Q/2 over the last 10 b/V (-8 % before the SIMD pair "
+                             "loops: the split follows rounding-level changes; issue 7)",
+        "flux left outlet": "-2.5 % of Q/2 (-23 % before the SIMD pair loops; issue 7)"},
     "C-3-base-200": {"rho*L plateau": "-3.9 %: start-up heating at the contact, no "
                                       "artificial conductivity (issue 3)"},
 }

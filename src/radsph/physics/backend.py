@@ -55,6 +55,17 @@ from .timestep import argmin_serial, dt_kernel
 # after a re-sort, so static halves would leave one thread idle.  Results do not depend on
 # the scheduling (one writer per row).
 CHUNK = 256
+# the pair kernels run over blocks of pairs.BLOCK particles: a few blocks per chunk
+BLOCK_CHUNK = 4
+
+
+@njit(cache=True)
+def max_neighbours(nbr_start):
+    """Largest neighbour count of a particle (the pair kernels' buffer length)."""
+    m = 0
+    for i in range(nbr_start.shape[0] - 1):
+        m = max(m, nbr_start[i + 1] - nbr_start[i])
+    return m
 
 
 @njit(cache=True)
@@ -239,6 +250,13 @@ class CpuBackend:
         self.any_order1 = bool(np.any(self.order_tab == 1))
         self.any_correction = bool(np.any(self.order_tab >= 0))
         self.use_cs = bool(np.any(self.acs_tab != 0.0))
+        # force-record fields the neighbours need (forces_records_kernel): one qa, qb for
+        # all parts; fluid parts only (LAW6: spherical stress with Morris or nu = 0)
+        self.uniform_q = bool(np.all(self.qa_tab == self.qa_tab[0])
+                              and np.all(self.qb_tab == self.qb_tab[0]))
+        law_part = self.law[self.mat_of_part]
+        self._fluid_only = bool(np.all((law_part != 1) & (law_part != 3)))
+        self._inviscid = bool(np.all(self.nu_visc[self.mat_of_part] == 0.0))
 
     def _alloc(self, n: int) -> None:
         if n == self._n:
@@ -403,9 +421,10 @@ class CpuBackend:
             with numba.parallel_chunksize(CHUNK):
                 pack_density_records(state.x, state.v, g.x, g.v, g.owner, state.h, self._vol,
                                      rec)
-        with numba.parallel_chunksize(CHUNK):
+        with numba.parallel_chunksize(BLOCK_CHUNK):
             correction_kernel(nb.nbr_start, nb.nbr, rec, state.active, state.part,
-                              self.order_tab, state.alpha, state.dalpha, state.B)
+                              self.order_tab, max_neighbours(nb.nbr_start), state.alpha,
+                              state.dalpha, state.B)
         with numba.parallel_chunksize(CHUNK):
             order_is_1(state.part, self.order_tab, self._has_b)
         if g.n and self.any_correction:   # Order -1 everywhere: ghosts keep their zeros
@@ -439,9 +458,9 @@ class CpuBackend:
             rec = self._record_buffer(state.n + g.n, DENSITY_RECORD)
             with numba.parallel_chunksize(CHUNK):
                 pack_density_records(xm, state.v, gxm, g.v, g.owner, state.h, self._vol, rec)
-            with numba.parallel_chunksize(CHUNK):
+            with numba.parallel_chunksize(BLOCK_CHUNK):
                 correction_kernel(nb.nbr_start, nb.nbr, rec, state.active, state.part,
-                                  self.order_tab, al, dal, bm)
+                                  self.order_tab, max_neighbours(nb.nbr_start), al, dal, bm)
         else:                      # Radioss: end-of-step geometry and its midpoint term
             xm, gxm, half = state.x, g.x, 0.5 * dt1
             al, dal, bm = state.alpha, state.dalpha, state.B
@@ -462,10 +481,10 @@ class CpuBackend:
         rec = self._record_buffer(state.n + g.n, DENSITY_RECORD)
         with numba.parallel_chunksize(CHUNK):
             pack_density_records(xm, state.v, gxm, gv, g.owner, state.h, self._vol, rec)
-        with numba.parallel_chunksize(CHUNK):
+        with numba.parallel_chunksize(BLOCK_CHUNK):
             density_kernel(nb.nbr_start, nb.nbr, rec, state.rho_old, state.active, al, dal, bm,
-                           dt1, half, state.grad_v, state.divv, state.rotv, state.mumax,
-                           state.rho)
+                           dt1, half, max_neighbours(nb.nbr_start), state.grad_v, state.divv,
+                           state.rotv, state.mumax, state.rho)
 
     def material(self, state: ParticleState, dt1: float) -> None:
         """Stress, energy-implicit EOS, eint and sound speed (2.8)."""
@@ -507,9 +526,12 @@ class CpuBackend:
                                    self._sw, state.c, state.rho, state.mass, state.part,
                                    self.qa_tab, self.qb_tab, state.sig, g.sig, state.alpha,
                                    state.dalpha, g.dalpha, nu_tab, g.v, rec)
-            with numba.parallel_chunksize(CHUNK):
+            isotropic = self._fluid_only and (morris or self._inviscid)
+            with numba.parallel_chunksize(BLOCK_CHUNK):
                 forces_records_kernel(nb.nbr_start, nb.nbr, rec, state.active, morris,
-                                      state.a, self.pvis, self.pmv)
+                                      max_neighbours(nb.nbr_start), self.any_correction,
+                                      isotropic, self.uniform_q, state.a, self.pvis,
+                                      self.pmv)
             return
         rstab = self._scratch("rstab", (state.n, 6))
         sstab = self._scratch("sstab", (state.n,))

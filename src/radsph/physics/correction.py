@@ -21,61 +21,63 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .kernel import FASTMATH, kernel_self, kernel_w_dw
+from .kernel import FASTMATH, kernel_self
+from .pairs import BLOCK, buffered_pair, gather_neighbours
 
 DET_MIN = 1e-8
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
-def correction_kernel(nbr_start, nbr, rec, active, part, order_tab, alpha, dalpha, bmat):
+def correction_kernel(nbr_start, nbr, rec, active, part, order_tab, nmax, alpha, dalpha, bmat):
     """Neighbours read from the density records ``rec`` (density.py: x, v, h, V; V = 0 on
-    inactive rows), packed with the current volumes ``m/rho``."""
+    inactive rows), packed with the current volumes ``m/rho``; ``nmax`` bounds a
+    particle's neighbour count (blocks and buffer: pairs.py)."""
     n = alpha.shape[0]
-    for i in prange(n):
-        if active[i] != 1:
-            continue
-        order = order_tab[part[i]]
-        for a in range(3):
-            dalpha[i, a] = 0.0
-        for a in range(9):
-            bmat[i, a] = 0.0
-        alpha[i] = 1.0
-        if order < 0:
-            continue
-        s = rec[i, 7] * kernel_self(rec[i, 6])
-        g0 = 0.0
-        g1 = 0.0
-        g2 = 0.0
-        l00 = 0.0
-        l01 = 0.0
-        l02 = 0.0
-        l10 = 0.0
-        l11 = 0.0
-        l12 = 0.0
-        l20 = 0.0
-        l21 = 0.0
-        l22 = 0.0
-        xi0 = rec[i, 0]
-        xi1 = rec[i, 1]
-        xi2 = rec[i, 2]
-        hi = rec[i, 6]
-        for p in range(nbr_start[i], nbr_start[i + 1]):
-            j = nbr[p]
-            vj = rec[j, 7]
-            if vj == 0.0:   # deactivated after the classification (outlet)
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        buf = np.empty((8, max(nmax, 1)))
+        jbuf = np.empty(max(nmax, 1), np.int64)
+        for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
+            if active[i] != 1:
                 continue
-            d0 = xi0 - rec[j, 0]
-            d1 = xi1 - rec[j, 1]
-            d2 = xi2 - rec[j, 2]
-            r = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            w, dw = kernel_w_dw(r, 0.5 * (hi + rec[j, 6]))
+            order = order_tab[part[i]]
+            for a in range(3):
+                dalpha[i, a] = 0.0
+            for a in range(9):
+                bmat[i, a] = 0.0
+            alpha[i] = 1.0
+            if order < 0:
+                continue
+            m = gather_neighbours(nbr_start, nbr, rec, i, buf, jbuf)
             if order == 0:
-                s += vj * w
-                g0 += vj * dw * d0
-                g1 += vj * dw * d1
-                g2 += vj * dw * d2
-            else:
-                f = vj * dw
+                s = 0.0
+                g0 = 0.0
+                g1 = 0.0
+                g2 = 0.0
+                for k in range(m):
+                    d0, d1, d2, _, _, _, _, _, w, dw = buffered_pair(buf, k)
+                    vj = buf[7, k]
+                    s += vj * w
+                    g0 += vj * dw * d0
+                    g1 += vj * dw * d1
+                    g2 += vj * dw * d2
+                al = 1.0 / (rec[i, 7] * kernel_self(rec[i, 6]) + s)
+                alpha[i] = al
+                dalpha[i, 0] = -al * al * g0
+                dalpha[i, 1] = -al * al * g1
+                dalpha[i, 2] = -al * al * g2
+                continue
+            l00 = 0.0
+            l01 = 0.0
+            l02 = 0.0
+            l10 = 0.0
+            l11 = 0.0
+            l12 = 0.0
+            l20 = 0.0
+            l21 = 0.0
+            l22 = 0.0
+            for k in range(m):
+                d0, d1, d2, _, _, _, _, _, w, dw = buffered_pair(buf, k)
+                f = buf[7, k] * dw
                 l00 += f * d0 * d0
                 l01 += f * d0 * d1
                 l02 += f * d0 * d2
@@ -85,13 +87,6 @@ def correction_kernel(nbr_start, nbr, rec, active, part, order_tab, alpha, dalph
                 l20 += f * d2 * d0
                 l21 += f * d2 * d1
                 l22 += f * d2 * d2
-        if order == 0:
-            al = 1.0 / s
-            alpha[i] = al
-            dalpha[i, 0] = -al * al * g0
-            dalpha[i, 1] = -al * al * g1
-            dalpha[i, 2] = -al * al * g2
-        else:
             c00 = l11 * l22 - l12 * l21
             c01 = l12 * l20 - l10 * l22
             c02 = l10 * l21 - l11 * l20

@@ -36,7 +36,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .kernel import FASTMATH, kernel_w_dw
+from .kernel import FASTMATH
+from .pairs import BLOCK, buffered_pair, gather_neighbours
 
 # The sum reads x, v, h and V of every neighbour: packed first into one 64-byte record per
 # extended index (real rows, then ghosts) they cost one cache line per pair instead of four
@@ -66,111 +67,103 @@ def pack_density_records(x, v, gx, gv, gowner, h, vol_old, rec):
         rec[j, 7] = vol_old[o]
 
 
+
+
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def density_kernel(nbr_start, nbr, rec, rho_old, active, alpha, dalpha, bmat, dt1, half,
-                   grad_v, divv, rotv, mumax, rho):
-    """Neighbours are read from ``rec`` (``pack_density_records``).  Because
-    ``l^j = V_j u c^T`` (``u = v_j - v_i``, ``c`` = corrected gradient), the midpoint term
-    is ``sum_k l_ka l_kb = V_j^2 |u|^2 c_a c_b``: the kernel accumulates ``A = sum V u c^T``
-    and the symmetric ``S = sum half V^2 |u|^2 c c^T`` and returns ``E = A - S``; ``rot v``
-    is the axial vector of ``A``'s antisymmetric part.  ``half`` = DT1/2 gives Radioss'
-    midpoint term, 0 none (module docstring)."""
+                   nmax, grad_v, divv, rotv, mumax, rho):
+    """Neighbours are read from ``rec`` (``pack_density_records``); ``nmax`` bounds the
+    neighbour count of a particle (blocks and buffer: pairs.py).  Because
+    ``l^j = V_j u c^T`` (``u = v_j - v_i``, ``c`` = corrected gradient), the midpoint
+    term is ``sum_k l_ka l_kb = V_j^2 |u|^2 c_a c_b``: the kernel accumulates
+    ``A = sum V u c^T`` and the symmetric ``S = sum half V^2 |u|^2 c c^T`` and returns
+    ``E = A - S``; ``rot v`` is the axial vector of ``A``'s antisymmetric part.
+    ``half`` = DT1/2 gives Radioss' midpoint term, 0 none (module docstring)."""
     n = rho.shape[0]
-    for i in prange(n):
-        if active[i] != 1:
-            continue
-        a00 = 0.0
-        a01 = 0.0
-        a02 = 0.0
-        a10 = 0.0
-        a11 = 0.0
-        a12 = 0.0
-        a20 = 0.0
-        a21 = 0.0
-        a22 = 0.0
-        s00 = 0.0
-        s11 = 0.0
-        s22 = 0.0
-        s01 = 0.0
-        s12 = 0.0
-        s02 = 0.0
-        mum = 0.0
-        al = alpha[i]
-        da0 = dalpha[i, 0]
-        da1 = dalpha[i, 1]
-        da2 = dalpha[i, 2]
-        m00 = al + bmat[i, 0]
-        m01 = bmat[i, 1]
-        m02 = bmat[i, 2]
-        m10 = bmat[i, 3]
-        m11 = al + bmat[i, 4]
-        m12 = bmat[i, 5]
-        m20 = bmat[i, 6]
-        m21 = bmat[i, 7]
-        m22 = al + bmat[i, 8]
-        xi0 = rec[i, 0]
-        xi1 = rec[i, 1]
-        xi2 = rec[i, 2]
-        vi0 = rec[i, 3]
-        vi1 = rec[i, 4]
-        vi2 = rec[i, 5]
-        hi = rec[i, 6]
-        for p in range(nbr_start[i], nbr_start[i + 1]):
-            j = nbr[p]
-            vj = rec[j, 7]
-            if vj == 0.0:   # inactive
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        buf = np.empty((DENSITY_RECORD, max(nmax, 1)))
+        jbuf = np.empty(max(nmax, 1), np.int64)
+        for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
+            if active[i] != 1:
                 continue
-            d0 = xi0 - rec[j, 0]
-            d1 = xi1 - rec[j, 1]
-            d2 = xi2 - rec[j, 2]
-            u0 = rec[j, 3] - vi0
-            u1 = rec[j, 4] - vi1
-            u2 = rec[j, 5] - vi2
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            hij = 0.5 * (hi + rec[j, 6])
-            w, dw = kernel_w_dw(np.sqrt(r2), hij)
-            g0 = dw * d0
-            g1 = dw * d1
-            g2 = dw * d2
-            c0 = m00 * g0 + m01 * g1 + m02 * g2 + w * da0
-            c1 = m10 * g0 + m11 * g1 + m12 * g2 + w * da1
-            c2 = m20 * g0 + m21 * g1 + m22 * g2 + w * da2
-            w0 = vj * u0
-            w1 = vj * u1
-            w2 = vj * u2
-            a00 += w0 * c0
-            a01 += w0 * c1
-            a02 += w0 * c2
-            a10 += w1 * c0
-            a11 += w1 * c1
-            a12 += w1 * c2
-            a20 += w2 * c0
-            a21 += w2 * c1
-            a22 += w2 * c2
-            sq = half * (w0 * w0 + w1 * w1 + w2 * w2)
-            s00 += sq * c0 * c0
-            s11 += sq * c1 * c1
-            s22 += sq * c2 * c2
-            s01 += sq * c0 * c1
-            s12 += sq * c1 * c2
-            s02 += sq * c0 * c2
-            mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
-            mum = max(mum, mu)
-        grad_v[i, 0] = a00 - s00
-        grad_v[i, 1] = a11 - s11
-        grad_v[i, 2] = a22 - s22
-        grad_v[i, 3] = a01 - s01
-        grad_v[i, 4] = a12 - s12
-        grad_v[i, 5] = a02 - s02
-        grad_v[i, 6] = a10 - s01
-        grad_v[i, 7] = a21 - s12
-        grad_v[i, 8] = a20 - s02
-        dv = grad_v[i, 0] + grad_v[i, 1] + grad_v[i, 2]
-        divv[i] = dv
-        r0 = a21 - a12
-        r1 = a02 - a20
-        r2_ = a10 - a01
-        rotv[i] = np.sqrt(r0 * r0 + r1 * r1 + r2_ * r2_)
-        mumax[i] = mum
-        r = rho_old[i] * (1.0 - dv * dt1)
-        rho[i] = r if r > 1e-20 else 1e-20
+            m = gather_neighbours(nbr_start, nbr, rec, i, buf, jbuf)
+            al = alpha[i]
+            da0 = dalpha[i, 0]
+            da1 = dalpha[i, 1]
+            da2 = dalpha[i, 2]
+            m00 = al + bmat[i, 0]
+            m01 = bmat[i, 1]
+            m02 = bmat[i, 2]
+            m10 = bmat[i, 3]
+            m11 = al + bmat[i, 4]
+            m12 = bmat[i, 5]
+            m20 = bmat[i, 6]
+            m21 = bmat[i, 7]
+            m22 = al + bmat[i, 8]
+            a00 = 0.0
+            a01 = 0.0
+            a02 = 0.0
+            a10 = 0.0
+            a11 = 0.0
+            a12 = 0.0
+            a20 = 0.0
+            a21 = 0.0
+            a22 = 0.0
+            s00 = 0.0
+            s11 = 0.0
+            s22 = 0.0
+            s01 = 0.0
+            s12 = 0.0
+            s02 = 0.0
+            for k in range(m):
+                # the buffer holds v_i - v_j: u = v_j - v_i is its negative
+                d0, d1, d2, u0, u1, u2, hij, r2, w, dw = buffered_pair(buf, k)
+                g0 = dw * d0
+                g1 = dw * d1
+                g2 = dw * d2
+                c0 = m00 * g0 + m01 * g1 + m02 * g2 + w * da0
+                c1 = m10 * g0 + m11 * g1 + m12 * g2 + w * da1
+                c2 = m20 * g0 + m21 * g1 + m22 * g2 + w * da2
+                vj = -buf[7, k]
+                w0 = vj * u0
+                w1 = vj * u1
+                w2 = vj * u2
+                a00 += w0 * c0
+                a01 += w0 * c1
+                a02 += w0 * c2
+                a10 += w1 * c0
+                a11 += w1 * c1
+                a12 += w1 * c2
+                a20 += w2 * c0
+                a21 += w2 * c1
+                a22 += w2 * c2
+                sq = half * (w0 * w0 + w1 * w1 + w2 * w2)
+                s00 += sq * c0 * c0
+                s11 += sq * c1 * c1
+                s22 += sq * c2 * c2
+                s01 += sq * c0 * c1
+                s12 += sq * c1 * c2
+                s02 += sq * c0 * c2
+                # mu_ij into the free row 0: a max inside this loop would keep it scalar
+                buf[0, k] = -hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
+            mum = 0.0
+            for k in range(m):
+                mum = max(mum, buf[0, k])
+            grad_v[i, 0] = a00 - s00
+            grad_v[i, 1] = a11 - s11
+            grad_v[i, 2] = a22 - s22
+            grad_v[i, 3] = a01 - s01
+            grad_v[i, 4] = a12 - s12
+            grad_v[i, 5] = a02 - s02
+            grad_v[i, 6] = a10 - s01
+            grad_v[i, 7] = a21 - s12
+            grad_v[i, 8] = a20 - s02
+            dv = grad_v[i, 0] + grad_v[i, 1] + grad_v[i, 2]
+            divv[i] = dv
+            r0 = a21 - a12
+            r1 = a02 - a20
+            r2_ = a10 - a01
+            rotv[i] = np.sqrt(r0 * r0 + r1 * r1 + r2_ * r2_)
+            mumax[i] = mum
+            r = rho_old[i] * (1.0 - dv * dt1)
+            rho[i] = r if r > 1e-20 else 1e-20

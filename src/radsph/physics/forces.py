@@ -39,6 +39,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import FASTMATH, kernel_w, kernel_w_dw
+from .pairs import BLOCK, buffered_pair, gather_neighbours
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -415,129 +416,153 @@ def pack_force_records(x, v, gx, gv, gowner, h, vol, sw, c, rho, mass, part, qa_
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
-def forces_records_kernel(nbr_start, nbr, rec, active, use_morris, force, pvis, pmv):
+def forces_records_kernel(nbr_start, nbr, rec, active, use_morris, nmax, corrected,
+                          isotropic, uniform_q, force, pvis, pmv):
     """``forces_kernel`` for B = 0 and no Xi_Stab, reading neighbours from ``rec``
-    (``pack_force_records``).  The viscous term is branch-free: ``mu = min(0, .)`` makes
-    ``Pi = 0`` for separating pairs, and ``P_vis += min(0, F_v.(v_i - v_j)/2)``.  With
-    ``use_morris`` the Morris term (module docstring) is added, its power in ``pmv``."""
+    (``pack_force_records``); blocks and neighbour buffer: pairs.py.  The
+    viscous term is branch-free: ``mu = min(0, .)`` makes ``Pi = 0`` for separating pairs,
+    and ``P_vis += min(0, F_v.(v_i - v_j)/2)``.  With ``use_morris`` the Morris term
+    (module docstring) is added, its power in ``pmv``.  Three flags say which record fields
+    the neighbours need, so that only those are copied: ``corrected`` (some part has
+    Order 0: alpha and grad alpha vary), ``isotropic`` (every stress is spherical, as for
+    Morris LAW6 parts: one pressure slot instead of six), ``uniform_q`` (one qa, qb for all
+    parts: the particle's own)."""
     n = force.shape[0]
-    for i in prange(n):
-        force[i, 0] = 0.0
-        force[i, 1] = 0.0
-        force[i, 2] = 0.0
-        pvis[i] = 0.0
-        pmv[i] = 0.0
-        if active[i] != 1:
-            continue
-        fm0 = 0.0
-        fm1 = 0.0
-        fm2 = 0.0
-        pm = 0.0
-        mui = rec[i, 24] if use_morris else 0.0
-        t0 = 0.0
-        t1 = 0.0
-        t2 = 0.0
-        q0 = 0.0
-        q1 = 0.0
-        q2 = 0.0
-        fv0 = 0.0
-        fv1 = 0.0
-        fv2 = 0.0
-        pw = 0.0
-        xi0 = rec[i, 0]
-        xi1 = rec[i, 1]
-        xi2 = rec[i, 2]
-        vi0 = rec[i, 3]
-        vi1 = rec[i, 4]
-        vi2 = rec[i, 5]
-        hi = rec[i, 6]
-        voli = rec[i, 7]
-        swi = rec[i, 8]
-        ci = rec[i, 9]
-        rhoi = rec[i, 10]
-        mi = rec[i, 11]
-        qai = rec[i, 12]
-        qbi = rec[i, 13]
-        al = rec[i, 20]
-        dai0 = rec[i, 21]
-        dai1 = rec[i, 22]
-        dai2 = rec[i, 23]
-        for p in range(nbr_start[i], nbr_start[i + 1]):
-            j = nbr[p]
-            volj = rec[j, 7]
-            if volj == 0.0:   # inactive (deactivated after the classification)
+    morris = use_morris and rec.shape[1] > FORCE_RECORD_BASE
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        buf = np.empty((FORCE_RECORD, max(nmax, 1)))
+        jbuf = np.empty(max(nmax, 1), np.int64)
+        for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
+            force[i, 0] = 0.0
+            force[i, 1] = 0.0
+            force[i, 2] = 0.0
+            pvis[i] = 0.0
+            pmv[i] = 0.0
+            if active[i] != 1:
                 continue
-            d0 = xi0 - rec[j, 0]
-            d1 = xi1 - rec[j, 1]
-            d2 = xi2 - rec[j, 2]
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            hij = 0.5 * (hi + rec[j, 6])
-            w, dw = kernel_w_dw(np.sqrt(r2), hij)
-            g0 = dw * d0
-            g1 = dw * d1
-            g2 = dw * d2
-            gi0 = al * g0 + w * dai0
-            gi1 = al * g1 + w * dai1
-            gi2 = al * g2 + w * dai2
-            aj = rec[j, 20]
-            gj0 = w * rec[j, 21] - aj * g0
-            gj1 = w * rec[j, 22] - aj * g1
-            gj2 = w * rec[j, 23] - aj * g2
-            vv = voli * volj
-            t0 += vv * gi0
-            t1 += vv * gi1
-            t2 += vv * gi2
-            s0 = rec[j, 14]
-            s1 = rec[j, 15]
-            s2 = rec[j, 16]
-            s3 = rec[j, 17]
-            s4 = rec[j, 18]
-            s5 = rec[j, 19]
-            q0 += vv * (s0 * gj0 + s3 * gj1 + s5 * gj2)
-            q1 += vv * (s3 * gj0 + s1 * gj1 + s4 * gj2)
-            q2 += vv * (s5 * gj0 + s4 * gj1 + s2 * gj2)
-            u0 = vi0 - rec[j, 3]
-            u1 = vi1 - rec[j, 4]
-            u2 = vi2 - rec[j, 5]
-            mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
-            mu = min(mu, 0.0) * 0.5 * (swi + rec[j, 8])
-            qa = 0.5 * (qai + rec[j, 12])
-            qb = 0.5 * (qbi + rec[j, 13])
-            cb = 0.5 * (ci + rec[j, 9])
-            pi_ij = (qa * mu * mu - qb * cb * mu) * 2.0 / (rhoi + rec[j, 10])
-            k = -0.5 * mi * rec[j, 11] * pi_ij
-            e0 = k * (gi0 - gj0)
-            e1 = k * (gi1 - gj1)
-            e2 = k * (gi2 - gj2)
-            fv0 += e0
-            fv1 += e1
-            fv2 += e2
-            pw += min(0.5 * (e0 * u0 + e1 * u1 + e2 * u2), 0.0)
-            if use_morris:
-                km = (mi * rec[j, 11] * (mui + rec[j, 24]) / (rhoi * rec[j, 10])
-                      * dw * r2 / (r2 + 0.01 * hij * hij))
-                w0 = vi0 - rec[j, 25]
-                w1 = vi1 - rec[j, 26]
-                w2 = vi2 - rec[j, 27]
-                fm0 += km * w0
-                fm1 += km * w1
-                fm2 += km * w2
-                pm += 0.5 * km * (w0 * w0 + w1 * w1 + w2 * w2)
-        s0 = rec[i, 14]
-        s1 = rec[i, 15]
-        s2 = rec[i, 16]
-        s3 = rec[i, 17]
-        s4 = rec[i, 18]
-        s5 = rec[i, 19]
-        f0 = (s0 * t0 + s3 * t1 + s5 * t2) - q0 + fv0
-        f1 = (s3 * t0 + s1 * t1 + s4 * t2) - q1 + fv1
-        f2 = (s5 * t0 + s4 * t1 + s2 * t2) - q2 + fv2
-        if use_morris:
-            f0 += fm0
-            f1 += fm1
-            f2 += fm2
-        force[i, 0] = f0
-        force[i, 1] = f1
-        force[i, 2] = f2
-        pvis[i] = pw
-        pmv[i] = pm
+            m = gather_neighbours(nbr_start, nbr, rec, i, buf, jbuf)
+            vi0 = rec[i, 3]
+            vi1 = rec[i, 4]
+            vi2 = rec[i, 5]
+            for k in range(m):   # the other fields the neighbours need
+                j = jbuf[k]
+                for f in range(8, 12):
+                    buf[f, k] = rec[j, f]
+                if not uniform_q:
+                    buf[12, k] = rec[j, 12]
+                    buf[13, k] = rec[j, 13]
+                if isotropic:
+                    buf[14, k] = rec[j, 14]
+                else:
+                    for f in range(14, 20):
+                        buf[f, k] = rec[j, f]
+                if corrected:
+                    for f in range(20, 24):
+                        buf[f, k] = rec[j, f]
+                if morris:
+                    buf[24, k] = rec[j, 24]
+                    buf[25, k] = vi0 - rec[j, 25]
+                    buf[26, k] = vi1 - rec[j, 26]
+                    buf[27, k] = vi2 - rec[j, 27]
+            voli = rec[i, 7]
+            swi = rec[i, 8]
+            ci = rec[i, 9]
+            rhoi = rec[i, 10]
+            mi = rec[i, 11]
+            qai = rec[i, 12]
+            qbi = rec[i, 13]
+            al = rec[i, 20]
+            dai0 = rec[i, 21]
+            dai1 = rec[i, 22]
+            dai2 = rec[i, 23]
+            t0 = 0.0
+            t1 = 0.0
+            t2 = 0.0
+            q0 = 0.0
+            q1 = 0.0
+            q2 = 0.0
+            fv0 = 0.0
+            fv1 = 0.0
+            fv2 = 0.0
+            pw = 0.0
+            for k in range(m):
+                d0, d1, d2, u0, u1, u2, hij, r2, w, dw = buffered_pair(buf, k)
+                g0 = dw * d0
+                g1 = dw * d1
+                g2 = dw * d2
+                gi0 = al * g0 + w * dai0
+                gi1 = al * g1 + w * dai1
+                gi2 = al * g2 + w * dai2
+                if corrected:
+                    aj = buf[20, k]
+                    gj0 = w * buf[21, k] - aj * g0
+                    gj1 = w * buf[22, k] - aj * g1
+                    gj2 = w * buf[23, k] - aj * g2
+                else:
+                    gj0 = -g0
+                    gj1 = -g1
+                    gj2 = -g2
+                vv = voli * buf[7, k]
+                t0 += vv * gi0
+                t1 += vv * gi1
+                t2 += vv * gi2
+                if isotropic:
+                    sp = vv * buf[14, k]
+                    q0 += sp * gj0
+                    q1 += sp * gj1
+                    q2 += sp * gj2
+                else:
+                    s0 = buf[14, k]
+                    s1 = buf[15, k]
+                    s2 = buf[16, k]
+                    s3 = buf[17, k]
+                    s4 = buf[18, k]
+                    s5 = buf[19, k]
+                    q0 += vv * (s0 * gj0 + s3 * gj1 + s5 * gj2)
+                    q1 += vv * (s3 * gj0 + s1 * gj1 + s4 * gj2)
+                    q2 += vv * (s5 * gj0 + s4 * gj1 + s2 * gj2)
+                rr = r2 + 0.01 * hij * hij
+                mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / rr
+                mu = min(mu, 0.0) * 0.5 * (swi + buf[8, k])
+                qa = qai if uniform_q else 0.5 * (qai + buf[12, k])
+                qb = qbi if uniform_q else 0.5 * (qbi + buf[13, k])
+                cb = 0.5 * (ci + buf[9, k])
+                pi_ij = (qa * mu * mu - qb * cb * mu) * 2.0 / (rhoi + buf[10, k])
+                kk = -0.5 * mi * buf[11, k] * pi_ij
+                e0 = kk * (gi0 - gj0)
+                e1 = kk * (gi1 - gj1)
+                e2 = kk * (gi2 - gj2)
+                fv0 += e0
+                fv1 += e1
+                fv2 += e2
+                pw += min(0.5 * (e0 * u0 + e1 * u1 + e2 * u2), 0.0)
+                buf[0, k] = dw * r2 / rr   # the Morris loop's kernel factor
+            fm0 = 0.0
+            fm1 = 0.0
+            fm2 = 0.0
+            pm = 0.0
+            if morris:
+                mui = rec[i, 24]
+                for k in range(m):
+                    km = mi * buf[11, k] * (mui + buf[24, k]) / (rhoi * buf[10, k]) * buf[0, k]
+                    w0 = buf[25, k]
+                    w1 = buf[26, k]
+                    w2 = buf[27, k]
+                    fm0 += km * w0
+                    fm1 += km * w1
+                    fm2 += km * w2
+                    pm += 0.5 * km * (w0 * w0 + w1 * w1 + w2 * w2)
+            s0 = rec[i, 14]
+            s1 = rec[i, 15]
+            s2 = rec[i, 16]
+            s3 = rec[i, 17]
+            s4 = rec[i, 18]
+            s5 = rec[i, 19]
+            f0 = (s0 * t0 + s3 * t1 + s5 * t2) - q0 + fv0 + fm0
+            f1 = (s3 * t0 + s1 * t1 + s4 * t2) - q1 + fv1 + fm1
+            f2 = (s5 * t0 + s4 * t1 + s2 * t2) - q2 + fv2 + fm2
+            force[i, 0] = f0
+            force[i, 1] = f1
+            force[i, 2] = f2
+            pvis[i] = pw
+            pmv[i] = pm

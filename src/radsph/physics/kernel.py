@@ -51,6 +51,24 @@ def kernel_w_dw(r, hij):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def kernel_w_dw_flat(r, hij):
+    """``kernel_w_dw`` without branches, for loops over neighbours that the compiler turns
+    into SIMD code: with ``t1 = max(1 - q, 0)`` and ``t2 = max(2 - q, 0)``,
+    ``W = (t2^3 / 4 - t1^3) / (pi H^3)`` on the whole support, and ``W'/r`` is the select
+    of the two branches.  Equal to ``kernel_w_dw`` up to rounding (tests/physics)."""
+    ih = 1.0 / hij
+    q = r * ih
+    c3 = ih * ih * ih * INV_PI
+    t1 = max(1.0 - q, 0.0)
+    t2 = max(2.0 - q, 0.0)
+    w = (0.25 * t2 * t2 * t2 - t1 * t1 * t1) * c3
+    dw_inner = (-3.0 + 2.25 * q) * c3 * ih * ih
+    dw_outer = -0.75 * t2 * t2 * c3 * ih / r
+    dw = dw_inner if q <= 1.0 else dw_outer
+    return w, dw
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def kernel_w(r, hij):
     """``W(r, H)`` only."""
     ih = 1.0 / hij

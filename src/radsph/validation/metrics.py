@@ -171,6 +171,33 @@ def active_fields(state) -> dict[str, np.ndarray]:
                 part=np.asarray(state.part)[on], node_id=np.asarray(state.node_id)[on])
 
 
+def animation_frames(result, t0: float, names: tuple[str, ...]) -> list[dict]:
+    """Particle fields of the animation frames (``ROOT.pvd`` in ``result.out_dir``) at
+    times ``>= t0``: per frame ``t``, ``x`` and the point arrays ``names`` (``VEL``, ``P``,
+    ``ZONE`` ...).  Empty when the run left no frames (then measure the final state)."""
+    import xml.etree.ElementTree as ET
+    from pathlib import Path
+
+    out_dir = getattr(result, "out_dir", None)
+    pvd = Path(out_dir) / "ROOT.pvd" if out_dir is not None else None
+    frames: list[dict] = []
+    if pvd is None or not pvd.is_file():
+        return frames
+    import meshio
+
+    for ds in ET.parse(pvd).getroot().iter("DataSet"):
+        t = float(ds.get("timestep"))
+        if t < t0 - 1e-9 * max(abs(t0), 1e-30):
+            continue
+        m = meshio.read(pvd.parent / ds.get("file"))
+        if not set(names) <= set(m.point_data):
+            continue
+        frame = dict(t=t, x=np.asarray(m.points))
+        frame.update({k: np.asarray(m.point_data[k]) for k in names})
+        frames.append(frame)
+    return frames
+
+
 def th_columns(th, keyword: str, group: int, variable: str) -> dict[int, np.ndarray]:
     """Columns ``KEYWORD/group/object/VAR`` of a time history, keyed by object ID."""
     out = {}

@@ -21,9 +21,6 @@ of -2,900 Pa/m.  Without frames (a result with no output folder) the final state
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
-from pathlib import Path
-
 import numpy as np
 
 from radsph.validation import metrics as mt
@@ -124,23 +121,9 @@ def reference(setup: dict | None = None) -> dict:
 def _frames(result, setup: dict) -> list[dict]:
     """Particle fields (x, u, p, zone) of the animation frames of the last flow-through time,
     or of the final state when the run left no frames."""
-    out_dir = getattr(result, "out_dir", None)
-    pvd = Path(out_dir) / "ROOT.pvd" if out_dir is not None else None
-    frames = []
-    if pvd is not None and pvd.is_file():
-        import meshio
-
-        t0 = setup["tstop"] - setup["t_avg"]
-        for ds in ET.parse(pvd).getroot().iter("DataSet"):
-            t = float(ds.get("timestep"))
-            if t < t0 - 1e-9 * setup["tstop"]:
-                continue
-            m = meshio.read(pvd.parent / ds.get("file"))
-            pd = m.point_data
-            if not {"VEL", "P", "ZONE"} <= set(pd):
-                continue
-            frames.append(dict(t=t, x=np.asarray(m.points), u=np.asarray(pd["VEL"])[:, 0],
-                               p=np.asarray(pd["P"]), zone=np.asarray(pd["ZONE"])))
+    frames = [dict(t=fr["t"], x=fr["x"], u=fr["VEL"][:, 0], p=fr["P"], zone=fr["ZONE"])
+              for fr in mt.animation_frames(result, setup["tstop"] - setup["t_avg"],
+                                            ("VEL", "P", "ZONE"))]
     if not frames:
         f = mt.active_fields(result.state)
         frames.append(dict(t=np.nan, x=f["x"], u=f["v"][:, 0], p=f["p"], zone=f["zone"]))

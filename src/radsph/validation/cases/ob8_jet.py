@@ -9,12 +9,15 @@ for the exact Cp comparison).  The domain starts empty.  Quasi-2-D slab of NY la
 Reference (exact, ``data/analytic/jet_normal_plate_pressure.csv``): Cp(x/b) = 1 - s^2 along the
 plate, stagnation Cp = 1, force per unit width F = rho V^2 b, flux split Q/2 per side.
 
-Measured from the final state (the result carries one state): Cp of the first particle layer
-(z < dx) in x-bins of width dx, the force as the integral of that pressure, the stagnation Cp as
-the mean over the particles within 2 h of the stagnation point; the flux split from the outlet
-``/TH/SPH_FLOW`` rates over the last 10 b/V.  The README asks for the force averaged over 10 b/V;
-one final state gives an instantaneous value, so the force tolerance is applied as stated but
-the row notes it.  The Cp tolerance (0.05) is stated for b/dx >= 30 and only applied there.
+Measured over the last 10 b/V, as the README asks for the force: the plate pressure, the
+force and the stagnation Cp are means over the animation frames of that window
+(``FRAMES_PER_WINDOW``; a single state carries the acoustic noise of the impact, in which the
+stagnation Cp moved between 0.97 and 1.55 with rounding-level changes of the solver).  Cp of
+the first particle layer (z < dx) in x-bins of width dx, the force as the integral of that
+pressure, the stagnation Cp as the mean over the particles within 2 h of the stagnation
+point; the flux split from the outlet ``/TH/SPH_FLOW`` rates over the same window.  The Cp
+tolerance (0.05) is stated for b/dx >= 30 and only applied there.  Without frames (a result
+with no output folder) the final state is used and the rows say so.
 """
 
 from __future__ import annotations
@@ -46,6 +49,9 @@ Z_IN = 4 * B
 # cut-off the sheet running into an OUT-c outlet goes into tension (-7 MPa), the tension
 # pulls the fluid into the outlet faster and faster and the run stops (ERROR 174).
 P_MIN = -1.0e5
+# animation frames over the averaging window 10 b/V (the acoustic period of the sheet
+# thickness, 2 b/c0, is 0.03 b/V: the frames sample the noise, they do not resolve it)
+FRAMES_PER_WINDOW = 20
 TOLERANCE = {"force": 0.02, "stagnation Cp": 0.05, "Cp": 0.05, "flux split": 0.02}
 
 
@@ -73,7 +79,8 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     b.add_reserve(1, RESERVE_MARGIN * n_inj + n_seg)
     dt = estimate_dt(h, C0, AV_WATER)
     n_steady = int((Z_IN * B + 2 * X * 0.5 * B) / dx**2 * NY)
-    b.finish(tstop, dt_th=max(dt, tstop / 2000), dt_est=dt, n_max=n_steady, dx=dx, h=h, c0=C0,
+    b.finish(tstop, dt_th=max(dt, tstop / 2000), dt_est=dt,
+             anim_dt=10 * B / V / FRAMES_PER_WINDOW, n_max=n_steady, dx=dx, h=h, c0=C0,
              b=B, V=V, X=X, t_avg=10 * B / V, width=NY * dx, outlets=dict(right=right, left=left))
     return b
 
@@ -93,33 +100,49 @@ def reference(setup: dict | None = None) -> dict:
 
 
 def measure(result, setup: dict) -> dict:
-    f = mt.active_fields(result.state)
-    x, z = f["x"][:, 0], f["x"][:, 2]
     dx, h, X = setup["dx"], setup["h"], setup["X"]
     q = 0.5 * RHO0 * V**2
-    layer = z < dx
+    t0 = setup["tstop"] - setup["t_avg"]
+    frames = [(fr["x"], fr["P"]) for fr in mt.animation_frames(result, t0, ("P",))]
+    if not frames:
+        f = mt.active_fields(result.state)
+        frames = [(f["x"], f["p"])]
     edges = np.arange(-X, X + dx / 2, dx)
-    xc, pm = mt.binned_mean(x[layer], f["p"][layer], edges)
+    p_sum = np.zeros(len(edges) - 1)
+    p_n = np.zeros_like(p_sum)
+    stag = []
+    for x3, p in frames:   # each frame weighs the same
+        x, z = x3[:, 0], x3[:, 2]
+        layer = z < dx
+        xc, pm = mt.binned_mean(x[layer], p[layer], edges)
+        p_sum += np.nan_to_num(pm)
+        p_n += np.isfinite(pm)
+        near = (np.abs(x) < 2 * h) & (z < 2 * h)
+        if near.any():
+            stag.append(float(np.mean(p[near])))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        pm = np.where(p_n > 0, p_sum / np.maximum(p_n, 1), np.nan)
     ok = np.isfinite(pm)
     out: dict = dict(curves={"Cp(x/b)": dict(x=xc[ok] / B, y=pm[ok] / q, xlabel="x / b",
-                                             ylabel="Cp")})
+                                             ylabel="Cp")}, n_frames=len(frames))
     out["xb"], out["cp"] = xc[ok] / B, pm[ok] / q
     out["force"] = float(np.sum(pm[ok]) * dx)
-    stag = (np.abs(x) < 2 * h) & (z < 2 * h)
-    out["cp_stag"] = float(np.mean(f["p"][stag]) / q) if stag.any() else np.nan
+    out["cp_stag"] = float(np.mean(stag) / q) if stag else np.nan
     th = result.th
     t = mt.th_time(th)
     flows = mt.th_columns(th, "SPH_FLOW", setup["th"]["SPH_FLOW"], "FLOW")
-    t0 = setup["tstop"] - setup["t_avg"]
     out["rates"] = {k: mt.slope(t, flows[int(i)], t0, setup["tstop"])
                     for k, i in setup["outlets"].items() if int(i) in flows}
     return out
 
 
 def compare(measured: dict, ref: dict) -> list[mt.Row]:
+    n = measured.get("n_frames", 1)
+    avg = f"mean of {n} frames over the last 10 b/V" if n > 1 else "final state"
     rows = [mt.rel_row("force per unit width [N/m]", ref["force"], measured["force"],
-                       TOLERANCE["force"], "final state, not time-averaged"),
-            mt.rel_row("stagnation Cp", 1.0, measured["cp_stag"], TOLERANCE["stagnation Cp"])]
+                       TOLERANCE["force"], avg),
+            mt.rel_row("stagnation Cp", 1.0, measured["cp_stag"], TOLERANCE["stagnation Cp"],
+                       avg)]
     keep = np.abs(measured["xb"]) <= 3.0
     err = float(np.max(np.abs(measured["cp"][keep] - np.interp(measured["xb"][keep], ref["xb"],
                                                                ref["cp"])))) if keep.any() \
