@@ -36,6 +36,7 @@ from radsph.physics.integration import (
     first_non_finite,
     kinetic_energy_mid,
     leapfrog,
+    nodal_acceleration,
     non_finite_rows,
     power_of,
 )
@@ -234,9 +235,7 @@ class Simulation:
         dt12 = 0.5 * (dt1 + dt2)
         be.conservative_smoothing(s, dt12)
         acceleration_from_force(s.a, s.mass, s.active)
-        massive = nodes.mass > 0
-        nodes.a[massive] /= nodes.mass[massive, None]
-        nodes.a[~massive] = 0.0
+        nodal_acceleration(nodes.a, nodes.mass)
         tic = self._timed("forces", tic)
 
         self._kinematics(t, dt1, dt2, dt12)

@@ -11,6 +11,7 @@ import numpy as np
 
 from radsph.functions import interp_extrap
 from radsph.model import Grav, Model
+from radsph.physics.integration import add_to_active
 from radsph.state import NodeState, ParticleState
 
 AXIS = {"X": 0, "Y": 1, "Z": 2}
@@ -52,8 +53,10 @@ class Gravity:
     def apply(self, state: ParticleState, nodes: NodeState, t: float) -> np.ndarray:
         """Add g(t) to the accelerations of active particles; return the vector g."""
         gvec = self.value(t) * self.direction
-        rows = self.particle_rows(state, nodes)
-        state.a[rows] += gvec
+        if self.group is None:
+            add_to_active(state.a, state.active, gvec)
+        else:
+            state.a[self.particle_rows(state, nodes)] += gvec
         return gvec
 
 

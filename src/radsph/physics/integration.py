@@ -1,7 +1,8 @@
 """Per-cycle array updates of the cycle: a = F/m, leapfrog update, energy sums, NaN check.
 
 radioss_sph_inout.md 2.13: ``v^{n+1/2} = v^{n-1/2} + a DT12``, ``x^{n+1} = x^n + v^{n+1/2} DT2``.
-Sums are serial loops in row order, so they do not depend on the thread count.
+Sums are serial loops in row order, so they do not depend on the thread count; the
+parallel loops write one row each or search with an order-independent result.
 """
 
 from __future__ import annotations
@@ -57,15 +58,45 @@ def power_of(v, mass, active, g):
     return p
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def first_non_finite(arr2d, active):
-    """Row of the first active row of a (N, k) array holding NaN or infinity, or -1."""
-    for i in range(arr2d.shape[0]):
-        if active[i] == 1:
+    """Row of the first active row of a (N, k) array holding NaN or infinity, or -1.  Blocks
+    of rows are searched in parallel; the smallest hit wins, whatever the thread count."""
+    n = arr2d.shape[0]
+    nblk = (n + 1023) // 1024
+    hit = np.full(max(nblk, 1), -1, np.int64)
+    for b in prange(nblk):
+        for i in range(b * 1024, min(n, b * 1024 + 1024)):
+            if active[i] != 1:
+                continue
+            bad = False
             for k in range(arr2d.shape[1]):
-                if not np.isfinite(arr2d[i, k]):
-                    return i
+                bad = bad or not np.isfinite(arr2d[i, k])
+            if bad:
+                hit[b] = i
+                break
+    for b in range(nblk):
+        if hit[b] >= 0:
+            return hit[b]
     return -1
+
+
+@njit(parallel=True, cache=True)
+def nodal_acceleration(a, mass):
+    """a = F / m on nodes with mass, 0 on the others [L T^-2]."""
+    for i in prange(a.shape[0]):
+        m = mass[i]
+        for k in range(3):
+            a[i, k] = a[i, k] / m if m > 0.0 else 0.0
+
+
+@njit(parallel=True, cache=True)
+def add_to_active(a, active, g):
+    """a += g on every active row [L T^-2] (a /GRAV on all nodes)."""
+    for i in prange(a.shape[0]):
+        if active[i] == 1:
+            for k in range(3):
+                a[i, k] += g[k]
 
 
 @njit(cache=True)

@@ -305,31 +305,46 @@ def fill_true(cand_start, cand, mask, nbr_start, nbr):
                 q += 1
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def need_resort_kernel(x, x_sort, h, h_sort, active, sorted_flag, fac):
-    """Serial re-sort test (sec. 2.4); exact min/max, so thread-count independent.
+    """Re-sort test (sec. 2.4).  Blocks of rows in parallel: min and max are exact, so the
+    answer does not depend on the thread count.
 
     ``sorted_flag[i]`` is 1 for rows active at the last sort; it is cleared here for rows
     found inactive, so a row deactivated then reused forces a re-sort."""
     n = x.shape[0]
-    lo = np.full(3, 1e300)
-    hi = np.full(3, -1e300)
-    any_act = False
-    for i in range(n):
-        if active[i] != 1:
-            sorted_flag[i] = 0   # deactivated: its lists are stale if it comes back
-            continue
-        if sorted_flag[i] != 1:
-            return True
-        any_act = True
-        for a in range(3):
-            d = x[i, a] - x_sort[i, a]
-            if d < lo[a]:
-                lo[a] = d
-            if d > hi[a]:
-                hi[a] = d
-    if not any_act:
+    nblk = max((n + 4095) // 4096, 1)
+    lo = np.full((nblk, 3), 1e300)
+    hi = np.full((nblk, 3), -1e300)
+    new_row = np.zeros(nblk, np.uint8)
+    any_act = np.zeros(nblk, np.uint8)
+    for b in prange(nblk):
+        for i in range(b * 4096, min(n, b * 4096 + 4096)):
+            if active[i] != 1:
+                sorted_flag[i] = 0   # deactivated: its lists are stale if it comes back
+                continue
+            if sorted_flag[i] != 1:
+                new_row[b] = 1
+            any_act[b] = 1
+            for a in range(3):
+                d = x[i, a] - x_sort[i, a]
+                lo[b, a] = min(lo[b, a], d)
+                hi[b, a] = max(hi[b, a], d)
+    if new_row.any():
+        return True
+    if not any_act.any():
         return False
+    span = np.zeros(3)
+    for a in range(3):
+        span[a] = hi[:, a].max() - lo[:, a].min()
+    majord = 0.5 * np.sqrt(span[0] ** 2 + span[1] ** 2 + span[2] ** 2)
+    hit = np.zeros(nblk, np.uint8)
+    for b in prange(nblk):
+        for i in range(b * 4096, min(n, b * 4096 + 4096)):
+            if active[i] == 1 and fac * h_sort[i] - majord <= h[i]:
+                hit[b] = 1
+                break
+    return hit.any()
     majord = 0.5 * np.sqrt((hi[0] - lo[0]) ** 2 + (hi[1] - lo[1]) ** 2 + (hi[2] - lo[2]) ** 2)
     for i in range(n):
         if active[i] == 1 and fac * h_sort[i] - majord <= h[i]:
