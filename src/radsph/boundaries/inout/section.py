@@ -25,21 +25,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from radsph.boundaries.inout.flow_filter import ButterworthFilter
 from radsph.boundaries.inout.surfaces import _block_boxes, _distance_to_surface, boxes
-from radsph.boundaries.inout.zones import ROW_CHUNK, Condition
+from radsph.boundaries.inout.zones import ROW_CHUNK, Condition, _rows_in_box
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def part_speed_max(part, active, v, p):
     """Largest speed of the active particles of part p; -1 when there is none (maximum
     per chunk of rows, then over the chunks: exact, any thread count)."""
     n = part.shape[0]
     nc = (n + ROW_CHUNK - 1) // ROW_CHUNK
     chunk_best = np.full(nc, -1.0)
-    for c in range(nc):
+    for c in prange(nc):
         best = -1.0
         for i in range(c * ROW_CHUNK, min(n, (c + 1) * ROW_CHUNK)):
             if part[i] == p and active[i] == 1:
@@ -100,7 +100,7 @@ class CrossingCounter:
         return mass_minus - mass_plus, n_minus - n_plus
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def _crossing_masses(part, active, x, v, mass, p, box_lo, box_hi, vnode, extra_margin, scale,
                      dt_old, verts_new, lo_n, hi_n, verts_old, lo_o, hi_o, is_tri, w, spread,
                      vmax):
@@ -111,8 +111,10 @@ def _crossing_masses(part, active, x, v, mass, p, box_lo, box_hi, vnode, extra_m
     surfaces grown by it, and each candidate is measured at ``x`` against the new surface
     and, only when ``|d_new|`` is within its reach (``|d_old| + |d_new| >= |d_new|`` in
     floating point too, so no crossing is lost), at ``x - DT_old v`` against the old one.
-    Same arithmetic as the array expressions it replaces, so the same bits.  Also returns
-    the candidate rows, their ``d_new`` and the normal of their nearest new segment."""
+    Same arithmetic as the array expressions it replaces, so the same bits; candidates are
+    measured in parallel chunks and the masses gathered in row order, so the sums do not
+    depend on the thread count.  Also returns the candidate rows, their ``d_new`` and the
+    normal of their nearest new segment."""
     empty = np.empty(0)
     if vmax < 0.0:   # no active particle of the part
         return empty, empty, np.empty(0, np.int64), empty, np.empty((0, 3))
@@ -121,58 +123,57 @@ def _crossing_masses(part, active, x, v, mass, p, box_lo, box_hi, vnode, extra_m
     hi0, hi1, hi2 = box_hi[0] + margin, box_hi[1] + margin, box_hi[2] + margin
     blo_n, bhi_n = _block_boxes(lo_n, hi_n)
     blo_o, bhi_o = _block_boxes(lo_o, hi_o)
-    bgap = np.empty(max(blo_n.shape[0], blo_o.shape[0]))
-    n = part.shape[0]
-    count = 0
-    for i in range(n):
-        if (part[i] == p and active[i] == 1 and lo0 < x[i, 0] < hi0
-                and lo1 < x[i, 1] < hi1 and lo2 < x[i, 2] < hi2):
-            count += 1
-    rows = np.empty(count, np.int64)
-    k = 0
-    for i in range(n):
-        if (part[i] == p and active[i] == 1 and lo0 < x[i, 0] < hi0
-                and lo1 < x[i, 1] < hi1 and lo2 < x[i, 2] < hi2):
-            rows[k] = i
-            k += 1
+    rows = _rows_in_box(part, active, x, p, np.array([lo0, lo1, lo2]),
+                        np.array([hi0, hi1, hi2]))
+    count = rows.shape[0]
     d_rows = np.empty(count)
     n_rows = np.empty((count, 3))
-    m_plus = np.empty(16)
-    m_minus = np.empty(16)
+    side = np.zeros(count, np.int8)   # +1 crossed along +n, -1 along -n, 0 not crossed
+    nthreads = max((count + 255) // 256, 1)
+    for c in prange(nthreads):   # one writer per candidate; masses gathered in row order
+        bgap = np.empty(max(blo_n.shape[0], blo_o.shape[0]))
+        for q in range(c * 256, min(count, c * 256 + 256)):
+            i = rows[q]
+            d_new, nx, ny, nz = _distance_to_surface(x[i, 0], x[i, 1], x[i, 2], verts_new,
+                                                     is_tri, lo_n, hi_n, blo_n, bhi_n, bgap)
+            d_rows[q] = d_new
+            n_rows[q, 0] = nx
+            n_rows[q, 1] = ny
+            n_rows[q, 2] = nz
+            ux, uy, uz = v[i, 0] - w[0], v[i, 1] - w[1], v[i, 2] - w[2]
+            reach = dt_old * (math.sqrt((ux * ux + uy * uy) + uz * uz) + spread)
+            if not abs(d_new) <= reach * (1 + 1e-9):   # then |d_old| + |d_new| > reach too
+                continue
+            ox = x[i, 0] - dt_old * v[i, 0]
+            oy = x[i, 1] - dt_old * v[i, 1]
+            oz = x[i, 2] - dt_old * v[i, 2]
+            d_old = _distance_to_surface(ox, oy, oz, verts_old, is_tri, lo_o, hi_o, blo_o,
+                                         bhi_o, bgap)[0]
+            if not d_old * d_new < 0.0:
+                continue
+            if not abs(d_old) + abs(d_new) <= reach * (1 + 1e-9):
+                continue
+            if d_old < 0.0:      # moved along +n
+                side[q] = 1
+            elif d_old > 0.0:    # moved along -n
+                side[q] = -1
     kp = 0
     km = 0
     for q in range(count):
-        i = rows[q]
-        d_new, nx, ny, nz = _distance_to_surface(x[i, 0], x[i, 1], x[i, 2], verts_new,
-                                                 is_tri, lo_n, hi_n, blo_n, bhi_n, bgap)
-        d_rows[q] = d_new
-        n_rows[q, 0] = nx
-        n_rows[q, 1] = ny
-        n_rows[q, 2] = nz
-        ux, uy, uz = v[i, 0] - w[0], v[i, 1] - w[1], v[i, 2] - w[2]
-        reach = dt_old * (math.sqrt((ux * ux + uy * uy) + uz * uz) + spread)
-        if not abs(d_new) <= reach * (1 + 1e-9):   # then |d_old| + |d_new| > reach too
-            continue
-        ox = x[i, 0] - dt_old * v[i, 0]
-        oy = x[i, 1] - dt_old * v[i, 1]
-        oz = x[i, 2] - dt_old * v[i, 2]
-        d_old = _distance_to_surface(ox, oy, oz, verts_old, is_tri, lo_o, hi_o, blo_o, bhi_o,
-                                     bgap)[0]
-        if not d_old * d_new < 0.0:
-            continue
-        if not abs(d_old) + abs(d_new) <= reach * (1 + 1e-9):
-            continue
-        if d_old < 0.0:      # moved along +n
-            if kp == m_plus.shape[0]:
-                m_plus = np.concatenate((m_plus, np.empty(kp)))
-            m_plus[kp] = mass[i]
+        kp += side[q] == 1
+        km += side[q] == -1
+    m_plus = np.empty(kp)
+    m_minus = np.empty(km)
+    kp = 0
+    km = 0
+    for q in range(count):
+        if side[q] == 1:
+            m_plus[kp] = mass[rows[q]]
             kp += 1
-        elif d_old > 0.0:    # moved along -n
-            if km == m_minus.shape[0]:
-                m_minus = np.concatenate((m_minus, np.empty(km)))
-            m_minus[km] = mass[i]
+        elif side[q] == -1:
+            m_minus[km] = mass[rows[q]]
             km += 1
-    return m_plus[:kp].copy(), m_minus[:km].copy(), rows, d_rows, n_rows
+    return m_plus, m_minus, rows, d_rows, n_rows
 
 
 class SectionCondition(Condition):

@@ -735,8 +735,9 @@ def _signed_distances_serial(pts, verts, is_tri, seg_lo, seg_hi, use_grid=True):
 
 
 # Work (point x (blocks + one block of segments)) below which the serial loop is used:
-# starting the threads costs more than the work (and much more when the cores are shared).
-PARALLEL_MIN_WORK = 1_000_000
+# starting the threads costs more than the work.  Measured on the 2-core machine: 2,523
+# points on 841 segments (work 1.7e5) take 2.0-3.1 ms serial and 0.8-1.2 ms in parallel.
+PARALLEL_MIN_WORK = 100_000
 
 
 def signed_distances(pts, verts, is_tri, seg_lo, seg_hi):

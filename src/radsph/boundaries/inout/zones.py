@@ -86,14 +86,29 @@ def set_end_velocity(state, rows: np.ndarray, v_end: np.ndarray, dt12: float) ->
     """Make ``v + a DT12 = v_end`` on ``rows`` through their acceleration (or set ``v``
     when ``DT12 = 0``); returns the kinetic-energy change ``m (|v_end|^2 - |u|^2)/2``
     against the predicted ``u = v + a DT12``, which is external work."""
-    u = state.v[rows] + state.a[rows] * dt12
-    m = state.mass[rows]
-    work = float(np.sum(0.5 * m * (np.sum(v_end ** 2, axis=1) - np.sum(u ** 2, axis=1))))
-    if dt12 > 0.0:
-        state.a[rows] = (v_end - state.v[rows]) / dt12
-    else:
-        state.v[rows] = v_end
-        state.a[rows] = 0.0
+    return float(_end_velocity(state.v, state.a, state.mass, np.asarray(rows, np.int64),
+                               np.ascontiguousarray(v_end, np.float64), float(dt12)))
+
+
+@njit(cache=True)
+def _end_velocity(v, a, mass, rows, v_end, dt12):
+    """``set_end_velocity`` on the arrays; the work is summed serially in row order."""
+    work = 0.0
+    for q in range(rows.shape[0]):
+        i = rows[q]
+        e2 = 0.0
+        u2 = 0.0
+        for k in range(3):
+            u = v[i, k] + a[i, k] * dt12
+            e2 += v_end[q, k] * v_end[q, k]
+            u2 += u * u
+        work += 0.5 * mass[i] * (e2 - u2)
+        for k in range(3):
+            if dt12 > 0.0:
+                a[i, k] = (v_end[q, k] - v[i, k]) / dt12
+            else:
+                v[i, k] = v_end[q, k]
+                a[i, k] = 0.0
     return work
 
 
@@ -128,22 +143,31 @@ def _mask_in_box(x, rows, lo, hi):
 ROW_CHUNK = 8192   # rows per chunk of part_speed_max
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def _rows_in_box(part, active, x, p, lo, hi):
-    """Ascending rows of part p, active, with lo < x < hi (one serial pass)."""
-    keep = np.zeros(part.shape[0], np.bool_)
-    count = 0
-    for i in range(part.shape[0]):
-        if (part[i] == p and active[i] == 1 and lo[0] < x[i, 0] < hi[0]
-                and lo[1] < x[i, 1] < hi[1] and lo[2] < x[i, 2] < hi[2]):
-            keep[i] = True
-            count += 1
-    rows = np.empty(count, np.int64)
-    k = 0
-    for i in range(part.shape[0]):
-        if keep[i]:
-            rows[k] = i
-            k += 1
+    """Ascending rows of part p, active, with lo < x < hi (blocks of rows in parallel:
+    counts, then each block writes its rows at its offset)."""
+    n = part.shape[0]
+    nblk = max((n + 4095) // 4096, 1)
+    keep = np.zeros(n, np.bool_)
+    cnt = np.zeros(nblk + 1, np.int64)
+    for b in prange(nblk):
+        c = 0
+        for i in range(b * 4096, min(n, b * 4096 + 4096)):
+            if (part[i] == p and active[i] == 1 and lo[0] < x[i, 0] < hi[0]
+                    and lo[1] < x[i, 1] < hi[1] and lo[2] < x[i, 2] < hi[2]):
+                keep[i] = True
+                c += 1
+        cnt[b + 1] = c
+    for b in range(nblk):
+        cnt[b + 1] += cnt[b]
+    rows = np.empty(cnt[nblk], np.int64)
+    for b in prange(nblk):
+        k = cnt[b]
+        for i in range(b * 4096, min(n, b * 4096 + 4096)):
+            if keep[i]:
+                rows[k] = i
+                k += 1
     return rows
 
 
@@ -254,7 +278,9 @@ def _nearest_serial(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
     return nearest, has
 
 
-PARALLEL_MIN_ROWS = 20_000  # below this the serial loop beats starting the threads
+# rows below which the serial loop beats starting the threads (the outlet zone of the
+# 100k channel bench, 2.5k rows, is faster in parallel: inout 13 -> 9-11 ms per step)
+PARALLEL_MIN_ROWS = 1_000
 
 
 def nearest_non_outgoing(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
