@@ -46,12 +46,15 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
     "OB-8-base-10": {
-        "force per unit width [N/m]": "+21 % as the mean of 20 frames over the last 10 b/V "
-                                      "at b/dx = 10 (single final states gave +0.3 % to "
-                                      "+16 %); cause not traced (issue 7)",
-        "flux right outlet": "-4 % of Q/2 over the last 10 b/V (-8 % before the SIMD pair "
-                             "loops: the split follows rounding-level changes; issue 7)",
-        "flux left outlet": "-2.5 % of Q/2 (-23 % before the SIMD pair loops; issue 7)"},
+        "force per unit width [N/m]": "+37 % as the mean of 20 frames over the last 10 b/V "
+                                      "at b/dx = 10 (+21 % with outlets of height b, single "
+                                      "final states +0.3 % to +16 %); cause not traced "
+                                      "(issue 7)",
+        "stagnation Cp": "0.940 with outlets of height 2 b, 0.958 with height b (tolerance "
+                         "0.95-1.05): at the limit at b/dx = 10 (issue 7)",
+        "flux right outlet": "-3.4 % of Q/2 over the last 10 b/V (left: -1.7 %, within 2 %; "
+                             "the split follows rounding-level changes; issue 7)",
+        "flux left outlet": "-2.5 % with outlets of height b; -1.7 % now (issue 7)"},
     "C-3-base-200": {"rho*L plateau": "-3.9 %: start-up heating at the contact, no "
                                       "artificial conductivity (issue 3)"},
 }

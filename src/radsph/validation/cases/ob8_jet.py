@@ -3,7 +3,7 @@
 Set-up after shared/cases/README.md OB-8 (DualSPHysics ``08_ImpingingJet`` geometry): jet
 thickness b = 0.03 m, V = 20 m/s, inlet 4 b above the plate (quads of side dx, normal -z),
 plate = ``/SPHBCS/SLIDE`` plane z = 0, OUT-c outlets (``fct_IDP = 0``) at x = +-6.7 b across
-the sheets (z in [0, b]), rho0 = 1000, c0 = 230 m/s, inviscid, **g = 0** (the README's choice
+the sheets (z in [0, 2 b]), rho0 = 1000, c0 = 230 m/s, inviscid, **g = 0** (the README's choice
 for the exact Cp comparison).  The domain starts empty.  Quasi-2-D slab of NY layers.
 
 Reference (exact, ``data/analytic/jet_normal_plate_pressure.csv``): Cp(x/b) = 1 - s^2 along the
@@ -70,7 +70,10 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     inlet = grid(centres(-0.5 * B, nb, dx), centres(0.0, NY, dx), [Z_IN])
     b.add_inlet(1, inlet, (0.0, 0.0, -1.0), dx, dist, fct_v, RHO0, title="jet inlet",
                 vn_max=V)
-    sheet = lambda x: grid([x], centres(0.0, NY, dx), centres(0.0, nb, dx))  # noqa: E731
+    # the outlets span z in [0, 2b], four times the ideal sheet (b/2): spray thrown
+    # above a sheet of height b escaped past x = +-X and, stretched to the Pmin
+    # cut-off, a cavitated droplet (rho 270) reached 380 m/s and set the time step
+    sheet = lambda x: grid([x], centres(0.0, NY, dx), centres(0.0, 2 * nb, dx))  # noqa: E731
     right = b.add_outlet(1, sheet(X), (-1.0, 0.0, 0.0), dx, dist, title="outlet x=+X")
     left = b.add_outlet(1, sheet(-X), (1.0, 0.0, 0.0), dx, dist, title="outlet x=-X")
     b.add_th_flow([right, left])
