@@ -53,8 +53,7 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
         "stagnation Cp": "0.940 with outlets of height 2 b, 0.958 with height b (tolerance "
                          "0.95-1.05): at the limit at b/dx = 10 (issue 7)",
         "flux right outlet": "-3.4 % of Q/2 over the last 10 b/V (left: -1.7 %, within 2 %; "
-                             "the split follows rounding-level changes; issue 7)",
-        "flux left outlet": "-2.5 % with outlets of height b; -1.7 % now (issue 7)"},
+                             "the split follows rounding-level changes; issue 7)"},
     "C-3-base-200": {"rho*L plateau": "-3.9 %: start-up heating at the contact, no "
                                       "artificial conductivity (issue 3)"},
 }
