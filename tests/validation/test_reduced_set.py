@@ -46,7 +46,7 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
     "OB-8-base-10": {
-        "force per unit width [N/m]": "+37 % as the mean of 20 frames over the last 10 b/V "
+        "force per unit width [N/m]": "+37 % as the mean of 21 frames over the last 10 b/V "
                                       "at b/dx = 10 (+21 % with outlets of height b, single "
                                       "final states +0.3 % to +16 %); cause not traced "
                                       "(issue 7)",
