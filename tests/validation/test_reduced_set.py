@@ -46,10 +46,11 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
     "OB-8-base-10": {
-        "force per unit width [N/m]": "+37 % as the mean of 21 frames over the last 10 b/V "
-                                      "at b/dx = 10 (+21 % with outlets of height b, single "
-                                      "final states +0.3 % to +16 %); cause not traced "
-                                      "(issue 7)",
+        "force per unit width [N/m]": "+37 % over the whole plate (mean of 21 frames over "
+                                      "the last 10 b/V, b/dx = 10) but +5.4 % over "
+                                      "|x/b| <= 5: next to the OUT-c outlets the plate "
+                                      "pressure rises to Cp 0.2-0.9 (validation/OB-8.png); "
+                                      "issue 7",
         "stagnation Cp": "0.940 with outlets of height 2 b, 0.958 with height b (tolerance "
                          "0.95-1.05): at the limit at b/dx = 10 (issue 7)",
         "flux right outlet": "-3.4 % of Q/2 over the last 10 b/V (left: -1.7 %, within 2 %; "

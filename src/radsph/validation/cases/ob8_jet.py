@@ -130,6 +130,8 @@ def measure(result, setup: dict) -> dict:
                                              ylabel="Cp")}, n_frames=len(frames))
     out["xb"], out["cp"] = xc[ok] / B, pm[ok] / q
     out["force"] = float(np.sum(pm[ok]) * dx)
+    inner = ok & (np.abs(xc) <= 5.0 * B)   # the exact Cp is below 1e-4 beyond 5 b
+    out["force_inner"] = float(np.sum(pm[inner]) * dx)
     out["cp_stag"] = float(np.mean(stag) / q) if stag else np.nan
     th = result.th
     t = mt.th_time(th)
@@ -146,6 +148,11 @@ def compare(measured: dict, ref: dict) -> list[mt.Row]:
                        TOLERANCE["force"], avg),
             mt.rel_row("stagnation Cp", 1.0, measured["cp_stag"], TOLERANCE["stagnation Cp"],
                        avg)]
+    if "force_inner" in measured:   # where the excess force comes from: the outlet ends
+        row = mt.rel_row("force per unit width, |x/b| <= 5 [N/m]", ref["force"],
+                         measured["force_inner"], np.nan)
+        row.passed, row.note = True, "reported only: the plate ends near the outlets left out"
+        rows.append(row)
     keep = np.abs(measured["xb"]) <= 3.0
     err = float(np.max(np.abs(measured["cp"][keep] - np.interp(measured["xb"][keep], ref["xb"],
                                                                ref["cp"])))) if keep.any() \
