@@ -46,3 +46,15 @@ def lattice(nx, ny, nz, dx, origin=(0.0, 0.0, 0.0)):
     g = np.stack(np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij"),
                  axis=-1).reshape(-1, 3)
     return (g + 0.5) * dx + np.asarray(origin, float)
+
+
+def backend_pass(st, be, dt):
+    """One backend evaluation in the cycle's order, from the re-sort to the forces."""
+    be.resort(st)
+    be.classify(st)
+    be.update_ghosts(st)
+    be.correction(st)
+    be.density(st, dt)
+    be.material(st, dt)
+    be.mirror_ghost_stress(st)
+    be.forces(st)

@@ -3,7 +3,7 @@
 import numba
 import numpy as np
 import pytest
-from sph_cases import lattice, make_state
+from sph_cases import backend_pass, lattice, make_state
 
 from radsph.physics.backend import CpuBackend
 from radsph.physics.ghosts import SymmetryPlanes
@@ -28,14 +28,7 @@ def _cloud(order=-1, n_side=6, seed=5, planes=None, **kw):
 
 
 def _cycle(st, be, dt=1e-4):
-    be.resort(st)
-    be.classify(st)
-    be.update_ghosts(st)
-    be.correction(st)
-    be.density(st, dt)
-    be.material(st, dt)
-    be.mirror_ghost_stress(st)
-    be.forces(st)
+    backend_pass(st, be, dt)
 
 
 def test_pair_forces_conserve_momentum_order_minus1():

@@ -15,7 +15,7 @@ from pathlib import Path
 import numba
 import numpy as np
 import pytest
-from sph_cases import lattice, make_state
+from sph_cases import backend_pass, lattice, make_state
 
 from radsph.physics.backend import CpuBackend
 from radsph.physics.ghosts import SymmetryPlanes
@@ -48,14 +48,7 @@ def _cloud(order, xi_stab, tied, morris=None):
 
 def _steps(st, be, n=3, dt=2e-5):
     for _ in range(n):
-        be.resort(st)
-        be.classify(st)
-        be.update_ghosts(st)
-        be.correction(st)
-        be.density(st, dt)
-        be.material(st, dt)
-        be.mirror_ghost_stress(st)
-        be.forces(st)
+        backend_pass(st, be, dt)
         be.conservative_smoothing(st, dt)
         st.v += st.a / st.mass[:, None] * dt
         st.x += st.v * dt

@@ -128,6 +128,22 @@ def binned_mean(x: np.ndarray, f: np.ndarray, edges: np.ndarray) -> tuple[np.nda
     return 0.5 * (edges[1:] + edges[:-1]), means
 
 
+def binned_frame_mean(samples, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Time mean of per-frame bin means: ``samples`` is an iterable of ``(x, f)`` per
+    frame; each frame weighs the same in a bin, frames with the bin empty do not count.
+    Returns (centres, means), NaN where no frame fills the bin."""
+    nb = len(edges) - 1
+    total = np.zeros(nb)
+    count = np.zeros(nb)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    for x, f in samples:
+        _, m = binned_mean(x, f, edges)
+        total += np.nan_to_num(m)
+        count += np.isfinite(m)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return centres, np.where(count > 0, total / np.maximum(count, 1), np.nan)
+
+
 def crossing(x: np.ndarray, f: np.ndarray, level: float, last: bool = True) -> float:
     """x where the sorted profile f(x) crosses ``level`` (linear interpolation)."""
     order = np.argsort(x)

@@ -129,8 +129,8 @@ def _crossing_masses(part, active, x, v, mass, p, box_lo, box_hi, vnode, extra_m
     d_rows = np.empty(count)
     n_rows = np.empty((count, 3))
     side = np.zeros(count, np.int8)   # +1 crossed along +n, -1 along -n, 0 not crossed
-    nthreads = max((count + 255) // 256, 1)
-    for c in prange(nthreads):   # one writer per candidate; masses gathered in row order
+    nchunks = max((count + 255) // 256, 1)
+    for c in prange(nchunks):   # one writer per candidate; masses gathered in row order
         bgap = np.empty(max(blo_n.shape[0], blo_o.shape[0]))
         for q in range(c * 256, min(count, c * 256 + 256)):
             i = rows[q]

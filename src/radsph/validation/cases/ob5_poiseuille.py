@@ -136,22 +136,10 @@ def measure(result, setup: dict) -> dict:
     edges = np.linspace(0.0, H, int(round(H / dx)) + 1)
     xe = np.arange(lo, hi + dx / 2, dx)
     frames = _frames(result, setup)
-    u_sum = np.zeros(len(edges) - 1)
-    p_sum = np.zeros(len(xe) - 1)
-    u_n = np.zeros_like(u_sum)
-    p_n = np.zeros_like(p_sum)
-    for fr in frames:  # time average of the bin means (each frame weighs the same)
-        x, z = fr["x"][:, 0], fr["x"][:, 2]
-        keep = (x > lo) & (x < hi) & (fr["zone"] == 0)
-        zc, um = mt.binned_mean(z[keep], fr["u"][keep], edges)
-        xc, pm = mt.binned_mean(x[keep], fr["p"][keep], xe)
-        u_sum += np.nan_to_num(um)
-        u_n += np.isfinite(um)
-        p_sum += np.nan_to_num(pm)
-        p_n += np.isfinite(pm)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        um = np.where(u_n > 0, u_sum / np.maximum(u_n, 1), np.nan)
-        pm = np.where(p_n > 0, p_sum / np.maximum(p_n, 1), np.nan)
+    window = [(fr, (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["zone"] == 0))
+              for fr in frames]
+    zc, um = mt.binned_frame_mean(((fr["x"][k, 2], fr["u"][k]) for fr, k in window), edges)
+    xc, pm = mt.binned_frame_mean(((fr["x"][k, 0], fr["p"][k]) for fr, k in window), xe)
     ok = np.isfinite(um)
     out: dict = dict(curves={"u(z)": dict(x=zc, y=um, xlabel="z [m]", ylabel="u [m/s]")},
                      n_frames=len(frames))

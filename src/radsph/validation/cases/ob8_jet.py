@@ -111,20 +111,13 @@ def measure(result, setup: dict) -> dict:
         f = mt.active_fields(result.state)
         frames = [(f["x"], f["p"])]
     edges = np.arange(-X, X + dx / 2, dx)
-    p_sum = np.zeros(len(edges) - 1)
-    p_n = np.zeros_like(p_sum)
+    xc, pm = mt.binned_frame_mean(((x3[x3[:, 2] < dx, 0], p[x3[:, 2] < dx])   # first layer
+                                   for x3, p in frames), edges)
     stag = []
     for x3, p in frames:   # each frame weighs the same
-        x, z = x3[:, 0], x3[:, 2]
-        layer = z < dx
-        xc, pm = mt.binned_mean(x[layer], p[layer], edges)
-        p_sum += np.nan_to_num(pm)
-        p_n += np.isfinite(pm)
-        near = (np.abs(x) < 2 * h) & (z < 2 * h)
+        near = (np.abs(x3[:, 0]) < 2 * h) & (x3[:, 2] < 2 * h)
         if near.any():
             stag.append(float(np.mean(p[near])))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        pm = np.where(p_n > 0, p_sum / np.maximum(p_n, 1), np.nan)
     ok = np.isfinite(pm)
     out: dict = dict(curves={"Cp(x/b)": dict(x=xc[ok] / B, y=pm[ok] / q, xlabel="x / b",
                                              ylabel="Cp")}, n_frames=len(frames))
