@@ -19,6 +19,16 @@ Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
   u = int c/rho d rho = 0.10048 m/s (Tait: 0.10208, linear acoustics 0.1): with Tait the
   reference would move by 1.6 %, most of the 2 % tolerance, which is why the reference is
   recomputed for the polynomial.
+  The column is at an ambient pressure p_a = 1.5 |p_out| (``/EOS/POLYNOMIAL`` C0 = p_a, the
+  outlet imposes p_a + p_out), so that the released fluid stays in compression; the exit
+  velocity depends on the pressure difference only.  At p_a = 0 the fluid goes into
+  tension and SPH's tensile instability pairs the layers: p alternates by +-600 Pa between
+  neighbouring layers behind the release and the exit velocity is 0.047 m/s (-53 %) at
+  L/dx = 200 (Xi_Stab 0.1 / 0.3 / 0.5 / 1.0 gives 0.055 / 0.066 / 0.091 / 0.074).  With
+  p_a = 1.1 - 2 |p_out| it is within 1.1 % (p_a = 1.5 |p_out|: +0.19 % at 200, +2.3 % at
+  400, +0.21 % at 800).  A large ambient slows the release, which is a solver defect
+  (session 4 measurements at 200: -3.6 % at p_a = 3 |p_out|, -20 % at 10 |p_out|, the
+  first part of the wave the weakest).
 * **3c** supersonic inflow of an ideal gas (gamma 1.4): IN injects rho = 1, Vn = 2,
   E = 2.5 into gas at (0.125, 0, 0.1).  Built like C-3 (equal-mass lattices dx and 2 dx, two
   parts): the inlet feeds part 1 (rho_ref = 1, mp = dx^3, so the injected spacing is dx); the
@@ -28,6 +38,8 @@ Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 
@@ -64,6 +76,10 @@ NC = 2  # particles across the column
 TOLERANCE = {"p1 plateau": 0.02, "rho1 plateau": 0.002, "arrival_h": 2.0,
              "exit velocity": 0.02}
 PROBES = (0.25, 0.5, 0.75)
+# 3b: ambient (background) pressure of the column, the EOS constant C0, and the outlet
+# imposes P_BACK_3B + P_OUT: 1.5x the release, so that the released fluid stays in
+# compression (module docstring)
+P_BACK_3B = -1.5 * P_OUT
 SUPERSONIC = dict(left=(1.0, 2.0, 1.0), right=(0.125, 0.0, 0.1), t=0.2)
 
 
@@ -102,13 +118,14 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
         b.finish(tstop, dt_th=max(dt, tstop / 1000), dt_est=dt, dx=dx, h=h, c0=C0, L=L,
                  x0=dist, probes=probes, V=V_IN, rho1=rho1, p1=p1, s=s)
     elif variant == "3b":
-        b.add_part(1, "water", RHO0 * dx**3, eos(), 0.0, AV_WATER)
+        b.add_part(1, "water", RHO0 * dx**3, dataclasses.replace(eos(), C0=P_BACK_3B), 0.0,
+                   AV_WATER)
         xyz = fluid_block(0.0, L + 2 * h, NC, dx, ny=NC, first_at_lo=False)
         ids = b.add_particles(1, xyz)
         column_walls(b, NC * dx)
         b.add_plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), "SLIDE", "end x=0")
         tstop = 0.5 * L / C0
-        fct = b.constant_function(P_OUT, tstop, "outlet pressure")
+        fct = b.constant_function(P_OUT + P_BACK_3B, tstop, "outlet pressure")
         out = b.add_outlet(1, column_section(L, NC, dx), (-1.0, 0.0, 0.0), dx, dist, fct_p=fct,
                            scale_p=1.0, title="outlet OUT-p")
         b.add_th_flow([out])
