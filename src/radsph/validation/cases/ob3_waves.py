@@ -26,9 +26,12 @@ Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
   neighbouring layers behind the release and the exit velocity is 0.047 m/s (-53 %) at
   L/dx = 200 (Xi_Stab 0.1 / 0.3 / 0.5 / 1.0 gives 0.055 / 0.066 / 0.091 / 0.074).  With
   p_a = 1.1 - 2 |p_out| it is within 1.1 % (p_a = 1.5 |p_out|: +0.19 % at 200, +2.3 % at
-  400, +0.21 % at 800).  A large ambient slows the release, which is a solver defect
-  (session 4 measurements at 200: -3.6 % at p_a = 3 |p_out|, -20 % at 10 |p_out|, the
-  first part of the wave the weakest).
+  400, +0.21 % at 800).  A large ambient slows the start of the release: at 200,
+  -3.6 % at p_a = 3 |p_out| and -20 % at 10 |p_out|, where the pressure next to the zone
+  stays at p_a - 680 Pa until the first layer of the column enters the zone (t = 0.038 s)
+  and is right after it.  It comes from the particles that start in the zone (the column
+  fills [0, L + 2 h)): started with one layer there (or 4 h of fluid), the error at
+  10 |p_out| is +1.5 %.
 * **3c** supersonic inflow of an ideal gas (gamma 1.4): IN injects rho = 1, Vn = 2,
   E = 2.5 into gas at (0.125, 0, 0.1).  Built like C-3 (equal-mass lattices dx and 2 dx, two
   parts): the inlet feeds part 1 (rho_ref = 1, mp = dx^3, so the injected spacing is dx); the
