@@ -25,10 +25,7 @@ PLAN = [(m, v, r) for m in cases.all_cases() for v, r in runner.plan(m, long=Fal
 # Rows that fail today, each with the issue that tracks it.  They are still run and
 # printed; every other row of the case must pass, so a regression elsewhere fails.
 # Remove an entry as soon as the row passes (the test then reports it).
-_SLOW_WAVE = "front about 2.5 % slow along the column, cause not traced (issue 3)"
 KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
-    "OB-3-3a-200": {"shock position [m]": _SLOW_WAVE, "arrival at 0.5L [s]": _SLOW_WAVE,
-                    "arrival at 0.75L [s]": _SLOW_WAVE},
     "OB-3-3c-200": {"p* plateau": "+3.7 % behind the supersonic inflow (issue 3)"},
     "OB-5-base-10": {
         "profile L2 error": "0.076 with the Morris viscous force (0.18 with Radioss' nested "

@@ -12,8 +12,15 @@ Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
   tolerance, and 0.012 % in rho1 against a 0.2 % tolerance; a test checks that the same
   solver gives the Tait table with the Tait EOS).
   The inlet zone initially holds particles at rho0 moving at V (the starter cannot give them
-  rho1), a slug of (Dist rho1/rho0 - Dist) missing mass whose disturbance stays at the front.
-  The shock starts at the zone edge x0 = Dist.
+  rho1), so the shock starts at the zone edge x = Dist.  That slug is compressed to rho1 as
+  it leaves the zone, and from then on mass conservation alone fixes the front: with
+  (rho1, V) behind it and the inlet feeding rho1 V, x_s = rho1 V t / (rho1 - rho0) = s t
+  from the inlet surface, not Dist + s t.  The reference is therefore s t (arrivals f L / s).
+  Measured (session 4): at L/dx = 200 the front is at 0.7947 against s t = 0.8000 and
+  Dist + s t = 0.8168, the arrivals at L/4, L/2, 3L/4 are 0.37 ms early, 0.06 ms early and
+  0.32 ms late against f L / s (1.03-1.72 ms late against (f L - Dist) / s).  Between
+  particles, the front moves by rho0 / (rho1 - rho0) = 11 times any mass offset at the
+  inlet (half a particle per segment is 5.5 dx).
 * **3b** outlet pressure release: water at rest, OUT-p at x = L with p_out = -0.01 rho0 c0^2,
   end plane at x = 0.  The exit velocity for the deck EOS is the Riemann invariant
   u = int c/rho d rho = 0.10048 m/s (Tait: 0.10208, linear acoustics 0.1): with Tait the
@@ -119,7 +126,7 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
         probes = _probe_cells(b, ids, xyz, dx)
         dt = estimate_dt(h, float(eos().sound_speed(rho1)), AV_SHOCK)
         b.finish(tstop, dt_th=max(dt, tstop / 1000), dt_est=dt, dx=dx, h=h, c0=C0, L=L,
-                 x0=dist, probes=probes, V=V_IN, rho1=rho1, p1=p1, s=s)
+                 x0=dist, shock_origin=0.0, probes=probes, V=V_IN, rho1=rho1, p1=p1, s=s)
     elif variant == "3b":
         b.add_part(1, "water", RHO0 * dx**3, dataclasses.replace(eos(), C0=P_BACK_3B), 0.0,
                    AV_WATER)
@@ -171,8 +178,8 @@ def reference(setup: dict | None = None) -> dict:
     v = s["variant"]
     if v == "3a":
         t = s["tstop"]
-        x_shock = s["x0"] + s["s"] * t
-        arrivals = {k: (f * L - s["x0"]) / s["s"]
+        x_shock = s["shock_origin"] + s["s"] * t
+        arrivals = {k: (f * L - s["shock_origin"]) / s["s"]
                     for k, f in zip(s["probes"], PROBES, strict=False)}
         return dict(variant=v, rho1=s["rho1"], p1=s["p1"], s=s["s"], x_shock=x_shock,
                     arrivals=arrivals, c0=C0,
