@@ -40,16 +40,20 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                        "speed within 1.6 % (issue 3)"
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
-    "OB-8-base-10": {
+    "OB-8-OUT-c-10": {
         "force per unit width [N/m]": "+37 % over the whole plate (mean of 21 frames over "
                                       "the last 10 b/V, b/dx = 10) but +5.4 % over "
-                                      "|x/b| <= 5: next to the OUT-c outlets the plate "
-                                      "pressure rises to Cp 0.2-0.9 (validation/OB-8.png); "
-                                      "issue 7",
+                                      "|x/b| <= 5: before the OUT-c outlets the sheet slows "
+                                      "and splashes, the plate pressure rises to Cp 0.2-0.9 "
+                                      "(validation/OB-8.png); issue 7",
         "stagnation Cp": "0.940 with outlets of height 2 b, 0.958 with height b (tolerance "
                          "0.95-1.05): at the limit at b/dx = 10 (issue 7)",
         "flux right outlet": "-3.4 % of Q/2 over the last 10 b/V (left: -1.7 %, within 2 %; "
                              "the split follows rounding-level changes; issue 7)"},
+    "OB-8-OUT-p-10": {
+        "force per unit width [N/m]": "+11.5 % (mean of 21 frames, b/dx = 10), from the "
+                                      "stagnation region; the Cp tolerance is stated for "
+                                      "b/dx >= 30 (issue 7)"},
     "C-3-base-200": {"rho*L plateau": "-3.9 %: start-up heating at the contact, no "
                                       "artificial conductivity (issue 3)"},
 }

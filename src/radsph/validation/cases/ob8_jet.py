@@ -6,6 +6,17 @@ plate = ``/SPHBCS/SLIDE`` plane z = 0, OUT-c outlets (``fct_IDP = 0``) at x = +-
 the sheets (z in [0, 2 b]), rho0 = 1000, c0 = 230 m/s, inviscid, **g = 0** (the README's choice
 for the exact Cp comparison).  The domain starts empty.  Quasi-2-D slab of NY layers.
 
+Two variants of the outlets: **OUT-c** (``fct_IDP = 0``, the README's choice: each zone
+particle takes the pressure of its nearest upstream particle) and **OUT-p** (the ambient
+pressure 0 of the free sheet imposed).  Measured at b/dx = 10 (session 4): with OUT-c the
+sheet slows from 19.3 to 12.7-15.5 m/s over the last b before the outlets, thickens and
+splashes upwards (w up to +30 m/s, particles at Pmin; whole-plate force +37 %, right flux
+-3.4 %, stagnation Cp 0.940): the acoustic noise of the sheet (p +-50-300 kPa against
+q = 200 kPa) is copied from one particle into the whole zone, whose density then drifts by
++-2 %.  With OUT-p the sheet runs at 19.3 m/s up to the outlets, 0.5 b thick: stagnation Cp
+0.993, fluxes within 1.2 %, force +11.5 % (from the stagnation region; without the Pmin
+cut-off +17.7 %), and the run takes 3,675 cycles instead of 4,889.
+
 Reference (exact, ``data/analytic/jet_normal_plate_pressure.csv``): Cp(x/b) = 1 - s^2 along the
 plate, stagnation Cp = 1, force per unit width F = rho V^2 b, flux split Q/2 per side.
 
@@ -41,7 +52,8 @@ from radsph.validation.references import jet_plate_table, water_eos
 NAME = "OB-8"
 TITLE = "Planar jet on a normal flat plate"
 RESOLUTIONS = {"default": (10,), "long": (20, 30)}  # b / dx
-VARIANTS = {"default": (None,), "long": (None,)}
+# outlet type: "OUT-c" (fct_IDP = 0, the README's) or "OUT-p" (imposed ambient pressure 0)
+VARIANTS = {"default": ("OUT-c", "OUT-p"), "long": ("OUT-c", "OUT-p")}
 EXACT = False
 RHO0, B, V, C0 = 1000.0, 0.03, 20.0, 230.0
 Z_IN = 4 * B
@@ -55,13 +67,16 @@ FRAMES_PER_WINDOW = 20
 TOLERANCE = {"force": 0.02, "stagnation Cp": 0.05, "Cp": 0.05, "flux split": 0.02}
 
 
-def build(resolution: int, variant=None) -> CaseBuilder:
+def build(resolution: int, variant="OUT-c") -> CaseBuilder:
+    variant = variant or "OUT-c"
+    if variant not in ("OUT-c", "OUT-p"):
+        raise ValueError(f"OB-8 variant is OUT-c or OUT-p, not {variant!r}")
     dx = B / resolution
     h = h_of(dx)
     nb = resolution
     X = round(6.7 * B / dx) * dx
     tstop = (Z_IN + 2 * X) / V + 10 * B / V
-    b = CaseBuilder(NAME, f"{TITLE}, b/dx = {resolution}", resolution, variant)
+    b = CaseBuilder(NAME, f"{TITLE}, {variant}, b/dx = {resolution}", resolution, variant)
     b.add_part(1, "water", RHO0 * dx**3, water_eos(RHO0, C0), 0.0, AV_WATER, pmin=P_MIN)
     b.add_slab_planes(NY * dx)
     b.add_plane((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), "SLIDE", "plate z=0")
@@ -74,8 +89,11 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     # above a sheet of height b escaped past x = +-X and, stretched to the Pmin
     # cut-off, a cavitated droplet (rho 270) reached 380 m/s and set the time step
     sheet = lambda x: grid([x], centres(0.0, NY, dx), centres(0.0, 2 * nb, dx))  # noqa: E731
-    right = b.add_outlet(1, sheet(X), (-1.0, 0.0, 0.0), dx, dist, title="outlet x=+X")
-    left = b.add_outlet(1, sheet(-X), (1.0, 0.0, 0.0), dx, dist, title="outlet x=-X")
+    kw = {}
+    if variant == "OUT-p":   # the sheets leave at the ambient pressure of the free jet
+        kw = dict(fct_p=b.constant_function(0.0, tstop, "outlet pressure"), scale_p=1.0)
+    right = b.add_outlet(1, sheet(X), (-1.0, 0.0, 0.0), dx, dist, title="outlet x=+X", **kw)
+    left = b.add_outlet(1, sheet(-X), (1.0, 0.0, 0.0), dx, dist, title="outlet x=-X", **kw)
     b.add_th_flow([right, left])
     n_seg = nb * NY
     n_inj = n_seg * V * tstop / dx
@@ -88,7 +106,7 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     return b
 
 
-def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant=None):
+def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant="OUT-c"):
     return build(resolution, variant).write(folder)
 
 
