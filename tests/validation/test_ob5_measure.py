@@ -74,3 +74,22 @@ def test_final_state_without_frames(tmp_path):
     m = c.measure(res, meta)
     assert m["n_frames"] == 1
     assert abs(m["dpdx"] - (ref["dpdx"] + 27000.0)) < 1.0
+
+
+def test_frames_without_particles_are_left_out(tmp_path):
+    """A run that starts with an empty domain (an inlet fills it, OB-2, OB-8) writes frames
+    of 0 points, which meshio cannot read back; the frame reader skips them."""
+    from radsph.validation import metrics as mt
+
+    x = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    entries = []
+    for k, pts in enumerate((np.zeros((0, 3)), x)):
+        name = f"ROOT_{k + 1:04d}.vtu"
+        cells = [("vertex", np.arange(len(pts)).reshape(-1, 1))]
+        meshio.write(str(tmp_path / name), meshio.Mesh(
+            pts, cells, point_data={"P": np.arange(len(pts), dtype=float)}))
+        entries.append((0.1 * k, name))
+    write_pvd(str(tmp_path / "ROOT.pvd"), entries)
+    frames = mt.animation_frames(SimpleNamespace(out_dir=tmp_path), 0.0, ("P",))
+    assert [f["t"] for f in frames] == [0.1]
+    assert np.array_equal(frames[0]["P"], [0.0, 1.0])

@@ -187,10 +187,18 @@ def active_fields(state) -> dict[str, np.ndarray]:
                 part=np.asarray(state.part)[on], node_id=np.asarray(state.node_id)[on])
 
 
+def _vtu_is_empty(path) -> bool:
+    """True when the VTU file's piece declares 0 points (read from its header)."""
+    with open(path, "rb") as fh:
+        head = fh.read(4096)
+    return b'NumberOfPoints="0"' in head
+
+
 def animation_frames(result, t0: float, names: tuple[str, ...]) -> list[dict]:
     """Particle fields of the animation frames (``ROOT.pvd`` in ``result.out_dir``) at
     times ``>= t0``: per frame ``t``, ``x`` and the point arrays ``names`` (``VEL``, ``P``,
-    ``ZONE`` ...).  Empty when the run left no frames (then measure the final state)."""
+    ``ZONE`` ...).  Empty when the run left no frames (then measure the final state).
+    Frames without any particle are left out."""
     import xml.etree.ElementTree as ET
     from pathlib import Path
 
@@ -205,7 +213,10 @@ def animation_frames(result, t0: float, names: tuple[str, ...]) -> list[dict]:
         t = float(ds.get("timestep"))
         if t < t0 - 1e-9 * max(abs(t0), 1e-30):
             continue
-        m = meshio.read(pvd.parent / ds.get("file"))
+        path = pvd.parent / ds.get("file")
+        if _vtu_is_empty(path):   # no particle yet (a domain that an inlet fills): meshio
+            continue              # cannot read a piece of 0 points back
+        m = meshio.read(path)
         if not set(names) <= set(m.point_data):
             continue
         frame = dict(t=t, x=np.asarray(m.points))
