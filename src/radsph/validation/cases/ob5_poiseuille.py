@@ -17,6 +17,21 @@ rates), ``FRAMES_PER_FLOW_THROUGH`` frames.  A single state is dominated by the 
 standing wave of the weakly compressible fluid (period 2 L/c0 = 0.08 s at L = 6 H): at
 H/dx = 10 the window slope of one state swung between +26,000 and -29,000 Pa/m about a mean
 of -2,900 Pa/m.  Without frames (a result with no output folder) the final state is used.
+
+Why the profile is too flat (session 4, H/dx = 10, L2 0.078, u_c 1.38, wall row 0.42
+against 0.29): the profile is steady for x > 1.5 H (u_c 1.38-1.41 in every 0.5 H slice), so
+it is not the entrance length.  The fluid that went through the inlet's entrance region is
+disordered (rows 0.2-0.3 dx wide, rms w 0.05-0.09 m/s born at x < 0.1 m and carried
+downstream at U); the initial lattice fluid passes through the developed profile while it
+is still there.  Tried, each at H/dx = 10 (L2): artificial viscosity off 0.088, c0 = 30
+0.089, Order 0 0.075 (interior rows right, wall rows fast, dp/dx doubled), Order 1 stops,
+an ambient pressure of 5 / 20 kPa 0.106 / 0.198 (flatter), -0.8 kPa 0.094, a Shepard
+density re-initialisation every 20 cycles 0.078, Morris force corrected for the first
+moment sum K x_ij 0.076, the ghost velocity replaced by the exact parabola 0.094, particle
+shifting 0.075: none converges the profile.  On the disordered positions of a run, with
+the exact parabola imposed, the Morris force of the rows within 2 h of a wall is 0.45-0.73
+of mu u'' (0.96-0.98 in the middle rows), but correcting that static error does not move
+the dynamic profile.
 """
 
 from __future__ import annotations
