@@ -38,6 +38,29 @@ def _rss_now_kb() -> int:
     return 0
 
 
+def _reset_peak_rss() -> bool:
+    """Reset the kernel's high-water mark of the resident set (VmHWM) to the current RSS
+    (Linux >= 4.0, ``/proc/self/clear_refs``), so that the peak read after a run is that
+    run's own: the process' lifetime peak also holds the transients of the deck reader and
+    of the JIT warm-up.  False where it cannot be reset."""
+    try:
+        Path("/proc/self/clear_refs").write_text("5")
+    except OSError:
+        return False
+    return True
+
+
+def _peak_rss_kb() -> int:
+    """Peak resident set size [kB] since the last reset (VmHWM), or the lifetime peak."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1])
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+
 def warm_jit(path: Path, steps: int = 3) -> float:
     """Run a small deck of the same case so that every kernel is loaded (from the Numba
     cache, or compiled) before the measured run; returns its wall time [s]."""
@@ -53,12 +76,14 @@ def warm_jit(path: Path, steps: int = 3) -> float:
 
 def bench_one(path: Path, steps: int, warmup: int) -> dict:
     """Time ``steps`` cycles after ``warmup`` cycles.  Memory: growth of the peak resident
-    set over the resident set before the model's simulation is built (the compiled
-    kernels are already loaded by ``warm_jit``, so the figure is the model's own)."""
+    set, reset when the deck has been read (``_reset_peak_rss``), over the resident set
+    before the model's simulation is built (the compiled kernels are already loaded by
+    ``warm_jit``, so the figure is the model's own)."""
     from radsph.cycle import Simulation
     from radsph.deck import read_deck
 
     model = read_deck(path)
+    peak_reset = _reset_peak_rss()
     rss0 = _rss_now_kb()
     t0 = time.perf_counter()
     sim = Simulation(model, write_outputs=False)
@@ -72,11 +97,12 @@ def bench_one(path: Path, steps: int, warmup: int) -> dict:
         sim.step()
     wall = time.perf_counter() - t1
     n = 0.5 * (n0 + sim.accounting.n_active)
-    peak_kb = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0, 0)  # kB, Linux
+    peak_kb = max(_peak_rss_kb() - rss0, 0)  # kB, Linux
     return dict(deck=path.name, particles=int(n), steps=steps, wall=wall,
                 psps=n * steps / wall, warmup=t_warm, warmup_steps=warmup,
                 timers=dict(sim.timers),
-                rows=sim.state.n, bytes_per_particle=peak_kb * 1024 / max(sim.state.n, 1))
+                rows=sim.state.n, bytes_per_particle=peak_kb * 1024 / max(sim.state.n, 1),
+                peak_reset=peak_reset)
 
 
 def report(r: dict, out=sys.stdout) -> None:
@@ -87,8 +113,11 @@ def report(r: dict, out=sys.stdout) -> None:
     for name, sec in sorted(r["timers"].items(), key=lambda kv: -kv[1]):
         print(f"    {name:<12} {sec / r['steps'] * 1e3:9.2f} ms/step  {100 * sec / total:5.1f} %",
               file=out)
-    print(f"    peak memory of the simulation (RSS growth) {r['bytes_per_particle']:.0f} "
-          f"B per particle ({r['rows']} particles, reserve included)", file=out)
+    how = ("peak since the simulation was built" if r.get("peak_reset")
+           else "process peak: deck reading and warm-up included")
+    print(f"    peak memory of the simulation (RSS growth, {how}) "
+          f"{r['bytes_per_particle']:.0f} B per particle ({r['rows']} particles, reserve "
+          f"included)", file=out)
 
 
 def main(argv: list[str] | None = None) -> int:

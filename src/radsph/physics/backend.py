@@ -202,7 +202,6 @@ class CpuBackend:
         self._nbr_buf = np.zeros(0, np.int32)
         self._grstab = np.zeros((0, 6))
         self._records = np.zeros(0)
-        self._mask = np.zeros(0, np.uint8)   # true-neighbour flag per candidate
         # force gather records (forces.py): False forces the per-array kernel
         self.use_records = True
         self._n = -1
@@ -289,13 +288,27 @@ class CpuBackend:
             arr = self._lazy[name] = np.zeros(shape)
         return arr
 
-    def _record_buffer(self, n_ext: int, width: int) -> np.ndarray:
-        """Scratch ``(n_ext, width)`` view of one flat buffer shared by the density and
-        force records (they are never alive at the same time)."""
-        size = n_ext * FORCE_RECORD
+    def _scratch_doubles(self, size: int, n_ext: int) -> np.ndarray:
+        """The flat scratch buffer of the pair loops, of at least ``size`` doubles.  It
+        holds, one at a time, the classification's true-neighbour flags, the density and
+        correction records and the force records; each writer fills what it reads, so
+        nothing lives in it from one use to the next.  It is allocated once for the widest
+        force record of ``n_ext`` rows (10 % spare), whichever use comes first: growing it
+        step by step through the narrower uses left the freed blocks in the heap (peak
+        memory +100 B per particle)."""
         if self._records.shape[0] < size:
-            self._records = np.zeros(int(size * 1.1) + 64)
-        return self._records[:n_ext * width].reshape(n_ext, width)
+            widest = FORCE_RECORD if self._use_morris() else FORCE_RECORD_BASE
+            self._records = np.zeros(int(max(size, n_ext * widest) * 1.1) + 64)
+        return self._records
+
+    def _record_buffer(self, n_ext: int, width: int) -> np.ndarray:
+        """Scratch ``(n_ext, width)`` view of the shared buffer (``_scratch_doubles``): 24
+        doubles per row for the forces of a deck without the Morris term, 28 with it."""
+        return self._scratch_doubles(n_ext * width, n_ext)[:n_ext * width].reshape(n_ext, width)
+
+    def _classify_flags(self, n_cand: int, n_ext: int) -> np.ndarray:
+        """One byte per candidate (true-neighbour flag) in the shared buffer."""
+        return self._scratch_doubles((n_cand + 7) // 8, n_ext).view(np.uint8)[:n_cand]
 
     # ------------------------------------------------------------------ neighbours
     def rebound(self, state: ParticleState) -> int:
@@ -341,6 +354,9 @@ class CpuBackend:
         self._ghost_of = ghost_of
         self._grstab = np.zeros((ng if self.use_stab or self.any_order1 else 0, 6))
         self.update_ghosts(state)
+        # the old lists are dead now: freed before the new ones are built, so that a
+        # re-sort does not hold two candidate lists at once (about 300 B per particle)
+        state.neighbours.cand = np.zeros(0, np.int32)
         cs, cand = build_candidates(state.x, state.h, state.active, self.alpha_sort,
                                     self.nneigh, ghost_of, state.ghosts.x, owner,
                                     grid=(size, lo, dims, keys))
@@ -360,16 +376,15 @@ class CpuBackend:
             gh.ghost_positions(state.x, g.owner, g.plane, im.A, im.b, g.x)
         nb = state.neighbours
         args = (nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner)
-        if self._mask.shape[0] < nb.cand.shape[0]:
-            self._mask = np.zeros(nb.cand.shape[0], np.uint8)
+        mask = self._classify_flags(nb.cand.shape[0], state.n + g.n)
         with numba.parallel_chunksize(CHUNK):
             classify_pass(*args, self.lneigh, self._count, self._hred, self.dpnear,
-                          self.use_stab, self._mask)
+                          self.use_stab, mask)
         if np.any(self._hred < state.h):
             state.h[:] = self._hred
             with numba.parallel_chunksize(CHUNK):
                 classify_pass(*args, 0, self._count, self._hred, self.dpnear, self.use_stab,
-                              self._mask)
+                              mask)
         start = self._nbr_start
         np.cumsum(self._count, out=start[1:])
         total = int(start[-1])
@@ -377,7 +392,7 @@ class CpuBackend:
             self._nbr_buf = np.zeros(int(total * 1.1) + 16, np.int32)
         nbr = self._nbr_buf[:total]
         with numba.parallel_chunksize(CHUNK):
-            fill_true(nb.cand_start, nb.cand, self._mask, start, nbr)
+            fill_true(nb.cand_start, nb.cand, mask, start, nbr)
         nb.nbr_start = start
         nb.nbr = nbr
 

@@ -128,8 +128,10 @@ def _prefix(count, start):
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, box, hmax, start,
-                out, count, fill):
+                out, count, fill, rcount=None):
     """Count (fill=False) or store (fill=True) the ghost candidates of each active row.
+    Row i's real candidates are ``rcand[rstart[i]:rstart[i+1]]``, or, with ``rcount``, the
+    first ``rcount[i]`` entries from ``rstart[i]`` (the full list, real block first).
 
     ``box[k]`` = (lo, hi) of the ghosts of image ``k`` (lo > hi when it has none): an image
     whose box is farther from ``x_i`` than ``sqrt(fac2) (h_i + h_max)`` holds no candidate
@@ -138,7 +140,7 @@ def _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, box, 
     for i in prange(n_act):
         c = 0
         p0 = rstart[i]
-        p1 = rstart[i + 1]
+        p1 = rstart[i + 1] if rcount is None else rstart[i] + rcount[i]
         reach = h[i] + hmax
         reach2 = fac2 * reach * reach
         for k in range(kp):
@@ -168,18 +170,22 @@ def _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, box, 
                 s = h[i] + h[o]
                 if d2 <= fac2 * s * s:
                     if fill:
-                        out[start[i] + (rstart[i + 1] - rstart[i]) + c] = g
+                        out[start[i] + (p1 - p0) + c] = g
                     c += 1
         count[i] = c
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
-def _copy_real(rstart, rcand, n_act, start, out):
-    for i in prange(n_act):
-        p = start[i]
-        for q in range(rstart[i], rstart[i + 1]):
-            out[p] = rcand[q]
-            p += 1
+@njit(cache=True)
+def _spread_real(rstart, n_act, start, cand):
+    """Move each row's real block from ``rstart[i]`` to ``start[i]`` (>= it) in ``cand``,
+    last row first and each block from its end, so that no entry is overwritten before it
+    is moved."""
+    for i in range(n_act - 1, -1, -1):
+        shift = start[i] - rstart[i]
+        if shift == 0:
+            continue
+        for q in range(rstart[i + 1] - 1, rstart[i] - 1, -1):
+            cand[q + shift] = cand[q]
 
 
 def ghost_boxes(ghost_of, gx, n):
@@ -225,10 +231,15 @@ def build_candidates(x, h, active, alpha, nneigh, ghost_of, gx, gowner, grid=Non
                 rcand, gcount, False)
     start = np.zeros(n + 1, np.int64)
     _prefix(rcount + gcount, start)
-    cand = np.zeros(int(start[-1]), np.int32)
-    _copy_real(rstart, rcand, n_act, start, cand)
-    _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, box, hmax, start,
-                cand, gcount, True)
+    # the real list grows in place into the full one (realloc; no second list alive at
+    # once: about 250 B per particle less at the peak of a re-sort), the real blocks are
+    # moved to their final offsets, and the ghost pass reads each row's real candidates
+    # where they now are
+    cand = rcand
+    cand.resize(int(start[-1]), refcheck=False)
+    _spread_real(rstart, n_act, start, cand)
+    _ghost_pass(x, h, n, n_act, start, cand, ghost_of, gx, gowner, fac2, box, hmax, start,
+                cand, gcount, True, rcount)
     return start, cand
 
 
