@@ -27,15 +27,20 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
-def _rss_now_kb() -> int:
-    """Current resident set size [kB] (the baseline: interpreter, Numba, the deck)."""
+def _status_kb(field: str) -> int | None:
+    """A ``/proc/self/status`` size field [kB] (``VmRSS``, ``VmHWM``), None if unreadable."""
     try:
         for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("VmRSS:"):
+            if line.startswith(field + ":"):
                 return int(line.split()[1])
     except OSError:
         pass
-    return 0
+    return None
+
+
+def _rss_now_kb() -> int:
+    """Current resident set size [kB] (the baseline: interpreter, Numba, the deck)."""
+    return _status_kb("VmRSS") or 0
 
 
 def _reset_peak_rss() -> bool:
@@ -52,13 +57,8 @@ def _reset_peak_rss() -> bool:
 
 def _peak_rss_kb() -> int:
     """Peak resident set size [kB] since the last reset (VmHWM), or the lifetime peak."""
-    try:
-        for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1])
-    except OSError:
-        pass
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    peak = _status_kb("VmHWM")
+    return peak if peak is not None else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 
 
 def warm_jit(path: Path, steps: int = 3) -> float:
