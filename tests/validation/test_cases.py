@@ -256,3 +256,16 @@ def test_find_cases_by_name():
     assert cases.find("c3").NAME == "C-3"
     with pytest.raises(KeyError):
         cases.find("OB-9")
+
+
+def test_ob3b_column_stays_in_compression_and_the_report_says_so():
+    """OB-3b runs at an ambient pressure 1.5 |p_out| (EOS C0) with the outlet at
+    p_a + p_out: every imposed pressure is positive, and the set-up column names it."""
+    from radsph.validation.cases._common import setup_line
+
+    meta = ob3_waves.build(200, "3b").meta
+    p_a = meta["parts"]["1"]["eos"]["C0"]
+    assert p_a == pytest.approx(-1.5 * ob3_waves.P_OUT)
+    assert p_a + ob3_waves.P_OUT > 0.0
+    assert "ambient p=1500" in setup_line(meta)
+    assert "ambient" not in setup_line(ob3_waves.build(200, "3a").meta)

@@ -345,7 +345,15 @@ def setup_line(meta: dict) -> str:
     parts = meta.get("parts", {})
     first = next(iter(parts.values())) if parts else {}
     walls = "; ".join(meta.get("walls", [])) or "none"
+    extra = ""
+    p_ambient = first.get("eos", {}).get("C0", 0.0)
+    if p_ambient:   # an EOS constant: the ambient pressure of the fluid at rest
+        extra += f", ambient p={p_ambient:.4g}"
+    if first.get("pmin"):
+        extra += f", Pmin={first['pmin']:.4g}"
+    if first.get("xi_stab"):
+        extra += f", Xi_Stab={first['xi_stab']:g}"
     return (f"N={meta.get('n_particles')} (+{meta.get('n_reserve', 0)} reserve), "
             f"dx={meta.get('dx', float('nan')):.4g}, h={meta.get('h', float('nan')):.4g}, "
             f"c0={meta.get('c0', float('nan')):.4g}, nu={first.get('nu', 0):.3g}, "
-            f"qa/qb={first.get('qa', 0):g}/{first.get('qb', 0):g}, walls: {walls}")
+            f"qa/qb={first.get('qa', 0):g}/{first.get('qb', 0):g}{extra}, walls: {walls}")
