@@ -23,6 +23,12 @@ amplitude (ratio ~1, measured with the sign of the incident pulse).
 
 Resolution = sigma / dx (10 by default; 10, 20, 40 for --long).  Artificial viscosity nearly
 off (qa = 0.01, qb = 0.02).
+
+Open (session 4): beyond sigma/dx = 20 the strongly reflecting cases drift away from the
+frontier law, lc/sigma = 0.1 gives 0.937 / 0.935 / 0.856 / 0.773 and lc/sigma = 1 gives
+0.409 / 0.390 / 0.351 / 0.325 at sigma/dx = 10 / 20 / 30 / 40 (lc/sigma = 10 and 100 stay
+within 0.012).  At 40 the reflected pulse at L - 5 sigma is no longer a Gaussian: p/A
+reaches -0.714, is -0.264 4 ms later and +0.114 after another 8 ms.  Not traced yet.
 """
 
 from __future__ import annotations
