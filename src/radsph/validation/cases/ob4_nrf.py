@@ -27,11 +27,20 @@ off (qa = 0.01, qb = 0.02).
 Open (session 4): beyond sigma/dx = 20 the strongly reflecting cases drift away from the
 frontier law, lc/sigma = 0.1 gives 0.937 / 0.935 / 0.856 / 0.773 and lc/sigma = 1 gives
 0.409 / 0.390 / 0.351 / 0.325 at sigma/dx = 10 / 20 / 30 / 40 (lc/sigma = 10 and 100 stay
-within 0.012).  At 40 the reflected pulse at L - 5 sigma is no longer a Gaussian: p/A
-reaches -0.714, is -0.264 4 ms later and +0.114 after another 8 ms.  Not traced yet.
+within 0.012).  Cause: the reflected rarefaction (down to -0.94 A) puts the water into
+tension, and SPH's tensile instability grows an odd-even pattern of the layers next to the
+frontier (+-15-30 % of A, alternating from one layer to the next, from t = 0.136 s at 40);
+it grows faster at finer resolution.  An ambient pressure p_a = 2 A (``P_AMBIENT``: EOS
+C0 = p_a, P_inf = p_a, probes read p - p_a) removes it (0.944 and 0.407 at 40) but adds a
+reflection of about 1-1.5 % of p_a everywhere: lc/sigma = 100 gives 0.033 / 0.030 / 0.033
+at 10 / 20 / 40 (reference 0.0062, tolerance 0.02) and lc/sigma = 0.1 0.964 at 10, so the
+report sets keep p_a = 0.  The same sensitivity to the ambient pressure shows in OB-3b and
+OB-5.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 
@@ -51,6 +60,9 @@ L = 20 * SIGMA
 AMPLITUDE = 1e-3 * RHO0 * C0**2
 NC = 2
 TOLERANCE = {"reflection ratio": 0.02}
+# ambient pressure of the column (EOS C0, and the frontier's P_inf); 0 in the report sets
+# (module docstring: 2 A cures the tension at sigma/dx = 40 but biases every ratio)
+P_AMBIENT = 0.0
 
 
 def lc_over_sigma(variant: str) -> float:
@@ -61,7 +73,7 @@ def build(resolution: int, variant: str = "lc1") -> CaseBuilder:
     dx = SIGMA / resolution
     h = h_of(dx)
     dist = DIST_FACTOR * h
-    eos = water_eos(RHO0, C0)
+    eos = dataclasses.replace(water_eos(RHO0, C0), C0=P_AMBIENT)
     b = CaseBuilder(NAME, f"{TITLE}, {variant}, sigma/dx = {resolution}", resolution, variant)
     b.add_part(1, "water", RHO0 * dx**3, eos, 0.0, AV_ACOUSTIC)
     closed = variant == "closed"
@@ -85,7 +97,7 @@ def build(resolution: int, variant: str = "lc1") -> CaseBuilder:
     if closed:
         b.add_plane((L, 0.0, 0.0), (-1.0, 0.0, 0.0), "SLIDE", "closed end x=L")
     else:
-        b.add_nrf(1, column_section(L, NC, dx), (-1.0, 0.0, 0.0), dx, dist, lc, 0.0)
+        b.add_nrf(1, column_section(L, NC, dx), (-1.0, 0.0, 0.0), dx, dist, lc, P_AMBIENT)
     b.add_reserve(1, 2 * NC * NC)
     probes = {}
     for name, xp in (("L-10sigma", L - 10 * SIGMA), ("L-5sigma", L - 5 * SIGMA)):
@@ -95,7 +107,7 @@ def build(resolution: int, variant: str = "lc1") -> CaseBuilder:
     dt = estimate_dt(h, C0, AV_ACOUSTIC)
     b.finish(tstop, dt_th=min(tau / 20, max(dt, tstop / 4000)), dt_est=dt, dx=dx, h=h, c0=C0,
              L=L, sigma=SIGMA, lc=lc, lc_over_sigma=lc_over_sigma(variant), probes=probes,
-             t_split=t_split, amplitude=AMPLITUDE, x_inlet=dist)
+             t_split=t_split, amplitude=AMPLITUDE, x_inlet=dist, p_ambient=P_AMBIENT)
     return b
 
 
@@ -117,6 +129,9 @@ def measure(result, setup: dict) -> dict:
     group = setup["th"]["SPHCEL"]
     p1 = mt.sphcel_pressure(th, group, setup["probes"]["L-10sigma"])
     p2 = mt.sphcel_pressure(th, group, setup["probes"]["L-5sigma"])
+    if p1 is not None and p2 is not None:   # the pulse is the pressure over the ambient
+        p1 = p1 - setup.get("p_ambient", 0.0)
+        p2 = p2 - setup.get("p_ambient", 0.0)
     out: dict = dict(lc_over_sigma=setup["lc_over_sigma"], curves={})
     if p1 is None or p2 is None:
         out["ratio"] = np.nan
