@@ -35,8 +35,11 @@ C0 = p_a, P_inf = p_a, probes read p - p_a) removes it (0.944 and 0.407 at 40) b
 reflection of about 1-1.5 % of p_a everywhere: lc/sigma = 100 gives 0.033 / 0.030 / 0.033
 at 10 / 20 / 40 (reference 0.0062, tolerance 0.02) and lc/sigma = 0.1 0.964 at 10, so the
 report sets keep p_a = 0.  That added reflection is linear in the pulse, not a wave made by
-p_a itself: with A = 0.01 Pa and p_a = 200 Pa the ratio is 0.028 too.  The same sensitivity
-to the ambient pressure shows in OB-3b and OB-5.
+p_a itself: with A = 0.01 Pa and p_a = 200 Pa the ratio is 0.028 too.  Half of it comes from
+the min-max limiter of the zone's velocity extrapolation (docs/differences_from_radioss.md):
+without it lc/sigma = 100 at sigma/dx = 10 gives 0.0103 at p_a = 0 and 0.0169 at 200 Pa,
+against 0.0137 and 0.0328 with it (the limiter keeps OB-8's sheet front from blowing up, so
+it stays).  The same sensitivity to the ambient pressure shows in OB-3b and OB-5.
 """
 
 from __future__ import annotations
