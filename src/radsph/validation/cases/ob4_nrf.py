@@ -30,16 +30,17 @@ frontier law, lc/sigma = 0.1 gives 0.937 / 0.935 / 0.856 / 0.773 and lc/sigma = 
 within 0.012).  Cause: the reflected rarefaction (down to -0.94 A) puts the water into
 tension, and SPH's tensile instability grows an odd-even pattern of the layers next to the
 frontier (+-15-30 % of A, alternating from one layer to the next, from t = 0.136 s at 40);
-it grows faster at finer resolution.  An ambient pressure p_a = 2 A (``P_AMBIENT``: EOS
-C0 = p_a, P_inf = p_a, probes read p - p_a) removes it (0.944 and 0.407 at 40) but adds
-to every ratio: lc/sigma = 100 gives 0.033 / 0.030 / 0.033 at 10 / 20 / 40 (reference
-0.0062, tolerance 0.02; 0.057 at p_a = 1,000 Pa and sigma/dx = 10) and lc/sigma = 0.1
-gives 0.964 at 10, so the report sets keep p_a = 0.  That added reflection is linear in the pulse, not a wave made by
-p_a itself: with A = 0.01 Pa and p_a = 200 Pa the ratio is 0.028 too.  Half of it comes from
-the min-max limiter of the zone's velocity extrapolation (docs/differences_from_radioss.md):
-without it lc/sigma = 100 at sigma/dx = 10 gives 0.0103 at p_a = 0 and 0.0169 at 200 Pa,
-against 0.0137 and 0.0328 with it (the limiter keeps OB-8's sheet front from blowing up, so
-it stays).  The same sensitivity to the ambient pressure shows in OB-3b and OB-5.
+it grows faster at finer resolution.  An ambient pressure p_a = 2 A (``P_AMBIENT``: EOS C0 =
+p_a, P_inf = p_a, probes read p - p_a) removes it (0.944 and 0.407 at 40) but adds to every
+ratio: lc/sigma = 100 gives 0.033 / 0.030 / 0.033 at 10 / 20 / 40 (reference 0.0062,
+tolerance 0.02; 0.057 at p_a = 1,000 Pa and sigma/dx = 10) and lc/sigma = 0.1 gives 0.964 at
+10, so the report sets keep p_a = 0.  That added reflection is linear in the pulse, not a
+wave made by p_a itself: with A = 0.01 Pa and p_a = 200 Pa the ratio is 0.028 too.  Half of
+it comes from the min-max limiter of the zone's velocity extrapolation
+(docs/differences_from_radioss.md): without it lc/sigma = 100 at sigma/dx = 10 gives 0.0103
+at p_a = 0 and 0.0169 at 200 Pa, against 0.0137 and 0.0328 with it (the limiter keeps OB-8's
+sheet front from blowing up, so it stays).  The same sensitivity to the ambient pressure
+shows in OB-3b and OB-5.
 """
 
 from __future__ import annotations
