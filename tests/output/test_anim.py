@@ -120,3 +120,19 @@ def test_no_active_particle(tmp_path):
     assert out.errors == []
     text = (tmp_path / "CASE_0001.vtu").read_text()
     assert 'NumberOfPoints="0"' in text
+
+
+def test_a_frame_cut_off_before_its_rename_leaves_no_vtu(tmp_path, monkeypatch):
+    """A run killed while a frame is written leaves only the temporary file, and its name
+    does not end in .vtu, so no ``*.vtu`` series picks up a partial frame."""
+    from radsph.output import anim
+
+    def killed(src, dst):
+        raise KeyboardInterrupt("killed between the write and the rename")
+
+    monkeypatch.setattr(anim.os, "replace", killed)
+    mesh = meshio.Mesh(np.zeros((2, 3)), [("vertex", np.arange(2).reshape(-1, 1))])
+    with pytest.raises(KeyboardInterrupt):
+        anim._write_vtu(str(tmp_path / "ROOT_0001.vtu"), mesh)
+    assert not list(tmp_path.glob("*.vtu"))
+    assert [p.name for p in tmp_path.iterdir()] == ["ROOT_0001.vtu.tmp"]

@@ -54,7 +54,10 @@ def write_pvd(path: str, entries: list[tuple[float, str]]) -> None:
 
 
 def _write_vtu(path: str, mesh: meshio.Mesh) -> None:
-    tmp = path[:-4] + ".tmp.vtu"
+    """Write the frame under a temporary name and rename it (atomic).  The temporary name
+    ends in ``.tmp``, not ``.vtu``: a run killed while writing leaves no partial file that a
+    ``*.vtu`` series (ParaView's file list, a glob) would pick up."""
+    tmp = path + ".tmp"
     if len(mesh.points) == 0:  # a frame with no active particle: valid, uncompressed, no cell
         mesh = meshio.Mesh(mesh.points, [], point_data=mesh.point_data)
         meshio.write(tmp, mesh, file_format="vtu", compression=None)
