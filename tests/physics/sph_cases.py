@@ -48,13 +48,16 @@ def lattice(nx, ny, nz, dx, origin=(0.0, 0.0, 0.0)):
     return (g + 0.5) * dx + np.asarray(origin, float)
 
 
-def backend_pass(st, be, dt):
-    """One backend evaluation in the cycle's order, from the re-sort to the forces."""
+def backend_pass(st, be, dt, after_material=None):
+    """One backend evaluation in the cycle's order, from the re-sort to the forces;
+    ``after_material(st)`` may change the stress before it is mirrored and used."""
     be.resort(st)
     be.classify(st)
     be.update_ghosts(st)
     be.correction(st)
     be.density(st, dt)
     be.material(st, dt)
+    if after_material is not None:
+        after_material(st)
     be.mirror_ghost_stress(st)
     be.forces(st)

@@ -94,18 +94,14 @@ def _one_pass(order, morris=True, qa=1.0, qb=0.5, stress=None, dt=1e-5):
     st.v[:] = rng.normal(0, 1.0, st.v.shape)
     be = CpuBackend(st, None, None)
     be.morris_viscosity = morris
-    be.resort(st)
-    be.classify(st)
-    be.update_ghosts(st)
-    be.correction(st)
-    be.density(st, dt)
-    be.material(st, dt)
-    if stress == "dev":
-        st.sig[:, :3] -= (st.sig[:, :3].sum(1) / 3.0)[:, None]
-    elif stress == "zero":
-        st.sig[:] = 0.0
-    be.mirror_ghost_stress(st)
-    be.forces(st)
+
+    def set_stress(st):
+        if stress == "dev":
+            st.sig[:, :3] -= (st.sig[:, :3].sum(1) / 3.0)[:, None]
+        elif stress == "zero":
+            st.sig[:] = 0.0
+
+    backend_pass(st, be, dt, set_stress)
     return st, be
 
 

@@ -120,12 +120,14 @@ class PolynomialEOS:
                       xtol=1e-14 * self.rho0)
 
 
-def water_eos(rho0: float, c0: float, gamma: float = 7.0, order: int = 3) -> PolynomialEOS:
-    """Truncated Tait as ``/EOS/POLYNOMIAL`` (order 1 = linear, 2 = + C2, 3 = + C3)."""
+def water_eos(rho0: float, c0: float, gamma: float = 7.0, order: int = 3,
+              ambient: float = 0.0) -> PolynomialEOS:
+    """Truncated Tait as ``/EOS/POLYNOMIAL`` (order 1 = linear, 2 = + C2, 3 = + C3), with
+    the ambient pressure of the fluid at rest as C0 [Pa]."""
     C1 = rho0 * c0**2
     C2 = C1 * (gamma - 1.0) / 2.0 if order >= 2 else 0.0
     C3 = C1 * (gamma - 1.0) * (gamma - 2.0) / 6.0 if order >= 3 else 0.0
-    return PolynomialEOS(rho0=rho0, C1=C1, C2=C2, C3=C3)
+    return PolynomialEOS(rho0=rho0, C0=ambient, C1=C1, C2=C2, C3=C3)
 
 
 def ideal_gas_eos(rho0: float, gamma: float, E0: float) -> PolynomialEOS:

@@ -49,8 +49,6 @@ Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from radsph.validation import metrics as mt
@@ -128,7 +126,7 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
         b.finish(tstop, dt_th=max(dt, tstop / 1000), dt_est=dt, dx=dx, h=h, c0=C0, L=L,
                  x0=dist, shock_origin=0.0, probes=probes, V=V_IN, rho1=rho1, p1=p1, s=s)
     elif variant == "3b":
-        b.add_part(1, "water", RHO0 * dx**3, dataclasses.replace(eos(), C0=P_BACK_3B), 0.0,
+        b.add_part(1, "water", RHO0 * dx**3, water_eos(RHO0, C0, ambient=P_BACK_3B), 0.0,
                    AV_WATER)
         xyz = fluid_block(0.0, L + 2 * h, NC, dx, ny=NC, first_at_lo=False)
         ids = b.add_particles(1, xyz)

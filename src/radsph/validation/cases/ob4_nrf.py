@@ -45,8 +45,6 @@ shows in OB-3b and OB-5.
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from radsph.validation import metrics as mt
@@ -78,7 +76,7 @@ def build(resolution: int, variant: str = "lc1") -> CaseBuilder:
     dx = SIGMA / resolution
     h = h_of(dx)
     dist = DIST_FACTOR * h
-    eos = dataclasses.replace(water_eos(RHO0, C0), C0=P_AMBIENT)
+    eos = water_eos(RHO0, C0, ambient=P_AMBIENT)
     b = CaseBuilder(NAME, f"{TITLE}, {variant}, sigma/dx = {resolution}", resolution, variant)
     b.add_part(1, "water", RHO0 * dx**3, eos, 0.0, AV_ACOUSTIC)
     closed = variant == "closed"
