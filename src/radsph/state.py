@@ -21,8 +21,10 @@ Neighbour lists (``NeighbourLists``)
 ------------------------------------
 CSR over extended indices: the candidates of particle ``i`` are
 ``cand[cand_start[i]:cand_start[i + 1]]`` (sorted ascending, real indices then ghosts),
-kept between re-sorts; the true neighbours (``r < h_i + h_j``, active) are
-``nbr[nbr_start[i]:nbr_start[i + 1]]`` rebuilt every cycle, ascending.  Sorted lists and
+kept between re-sorts.  The true neighbours (``r < h_i + h_j``, active) are
+``nbr[nbr_start[i]:nbr_end[i]]``, ascending, found every cycle.  The classification moves
+them to the front of the row's candidates, so ``nbr`` is the candidate array itself and
+``nbr_start`` is ``cand_start`` (one list in memory, not two).  Sorted lists and
 per-particle gather loops make every sum independent of the thread count.
 """
 
@@ -55,7 +57,8 @@ PARTICLE_ARRAYS: tuple[tuple[str, tuple[int, ...], type], ...] = (
     ("mumax", (), np.float64),      # max_j mu_ij for the time step [L/T]
     ("alpha", (), np.float64),      # kernel correction, order 0 factor
     ("dalpha", (3,), np.float64),   # gradient of alpha
-    ("B", (9,), np.float64),        # order 1 correction matrix, row-major
+    ("B", (9,), np.float64),        # order 1 correction matrix, row-major (one zero row
+                                    # when no part uses Order 1: CpuBackend)
     ("x_sort", (3,), np.float64),   # position at the last re-sort
     ("h_sort", (), np.float64),     # h at the last re-sort
     ("zone", (), np.int32),         # 0, or 1 + index of the /SPH/INOUT whose zone holds it
@@ -123,6 +126,11 @@ class NeighbourLists:
     cand: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
     nbr_start: np.ndarray = field(default_factory=lambda: np.zeros(1, np.int64))
     nbr: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
+    nbr_end: np.ndarray | None = None   # None: a plain CSR, nbr_end = nbr_start[1:]
+
+    def __post_init__(self):
+        if self.nbr_end is None:
+            self.nbr_end = np.asarray(self.nbr_start, np.int64)[1:]
 
 
 @dataclass
@@ -216,7 +224,9 @@ class ParticleState:
         Index arrays that refer to rows (the reserve stacks) are remapped too.
         """
         for name, _, _ in PARTICLE_ARRAYS:
-            setattr(self, name, np.ascontiguousarray(getattr(self, name)[perm]))
+            arr = getattr(self, name)
+            if arr.shape[0] == perm.shape[0]:   # (B may be one shared zero row)
+                setattr(self, name, np.ascontiguousarray(arr[perm]))
         inverse = np.empty_like(perm)
         inverse[perm] = np.arange(perm.shape[0], dtype=perm.dtype)
         if self.reserve is not None:

@@ -8,6 +8,12 @@ from radsph.physics.backend import CpuBackend
 from radsph.physics.ghosts import SymmetryPlanes
 
 
+def _rows(st, name):
+    """Per-row values of a state array (B is one shared zero row without Order 1)."""
+    arr = getattr(st, name)
+    return np.broadcast_to(arr, (st.n,) + arr.shape[1:]) if arr.shape[0] != st.n else arr
+
+
 def _plane(tied=False, ilev=1, z0=0.0):
     return SymmetryPlanes(origin=[[0, 0, z0]], normal=[[0, 0, 1]], tied=[tied], ilev=[ilev])
 
@@ -74,8 +80,8 @@ def test_cut_lattice_with_ghosts_equals_full_lattice(order):
     row = {int(k): i for i, k in enumerate(full.node_id)}
     fr = np.array([row[int(k)] for k in half.node_id])
     for name in ("alpha", "dalpha", "B", "divv", "rho", "grad_v", "rotv", "mumax", "sig", "a"):
-        a = getattr(half, name)
-        b = getattr(full, name)[fr]
+        a = _rows(half, name)
+        b = _rows(full, name)[fr]
         scale = max(np.abs(b).max(), 1e-300)
         assert np.max(np.abs(a - b)) <= 1e-11 * scale, name
     # the layer next to the plane does see a density rate (the test is not trivial)
@@ -163,7 +169,7 @@ def test_corner_of_three_planes_equals_the_full_cloud(order):
     row = {int(k): i for i, k in enumerate(full_st.node_id)}
     fr = np.array([row[int(k)] for k in oct_st.node_id])
     for name in ("alpha", "dalpha", "B", "divv", "rho", "grad_v", "rotv", "sig", "a"):
-        a = getattr(oct_st, name)
-        b = getattr(full_st, name)[fr]
+        a = _rows(oct_st, name)
+        b = _rows(full_st, name)[fr]
         scale = max(np.abs(b).max(), 1e-300)
         assert np.max(np.abs(a - b)) <= 1e-11 * scale, name

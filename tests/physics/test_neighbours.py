@@ -39,16 +39,47 @@ def test_candidates_and_true_neighbours_equal_brute_force():
     assert np.all(st.active[:n_act] == 1) and np.all(st.active[n_act:] == 0)
     be.classify(st)
     cand, true = _brute(st, 0.25)
+    _check_lists(st, cand, true)
+    assert not be.need_resort(st)
+
+
+def _check_lists(st, cand, true):
+    """Row i's candidates are its true neighbours (ascending, the prefix the pair loops
+    read) followed by the other candidates (ascending)."""
     nb = st.neighbours
     for i in range(st.n):
         c = nb.cand[nb.cand_start[i]:nb.cand_start[i + 1]]
-        t = nb.nbr[nb.nbr_start[i]:nb.nbr_start[i + 1]]
+        t = nb.nbr[nb.nbr_start[i]:nb.nbr_end[i]]
         if st.active[i] != 1:
             assert t.size == 0
             continue
-        assert np.array_equal(c, cand[i])
+        assert np.array_equal(np.sort(c), cand[i])
         assert np.array_equal(t, true[i])
-    assert not be.need_resort(st)
+        assert np.array_equal(c[:t.size], t)
+        assert np.all(np.diff(c[t.size:]) > 0)
+
+
+def test_true_neighbours_follow_the_particles_between_resorts():
+    """Particles move between re-sorts: each classification rebuilds the true prefix from
+    the candidates split by the previous one, and it equals the brute-force list."""
+    st = _random_state()
+    be = CpuBackend(st, {"Alpha_sort": 0.25, "Lneigh": 10_000, "Nneigh": 10_000}, None)
+    be.resort(st)
+    cand, _ = _brute(st, 0.25)
+    rng = np.random.default_rng(5)
+    act = st.active == 1
+    changed, before = 0, None
+    for _ in range(4):
+        be.classify(st)
+        d = np.linalg.norm(st.x[:, None, :] - st.x[None, :, :], axis=2)
+        s = st.h[:, None] + st.h[None, :]
+        true = {i: cand[i][d[i, cand[i]] < s[i, cand[i]]] for i in cand}
+        _check_lists(st, cand, true)
+        if before is not None:
+            changed += sum(not np.array_equal(true[i], before[i]) for i in cand)
+        before = true
+        st.x[act] += rng.normal(scale=0.05 * st.h[act, None], size=(int(act.sum()), 3))
+    assert changed > len(cand)    # the true lists did change from one cycle to the next
 
 
 def test_reserve_permutation_and_stack_remap():
@@ -86,7 +117,7 @@ def test_nneigh_keeps_the_nearest_and_lneigh_reduces_h():
     h_before = st2.h.copy()
     be2.classify(st2)
     assert np.all(st2.h <= h_before) and np.any(st2.h < h_before)
-    counts = np.diff(st2.neighbours.nbr_start)
+    counts = st2.neighbours.nbr_end - st2.neighbours.nbr_start[:-1]
     assert counts.max() < 60
 
 

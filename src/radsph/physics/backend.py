@@ -44,7 +44,6 @@ from .neighbours import (
     cell_grid,
     cell_permutation,
     classify_pass,
-    fill_true,
     need_resort_kernel,
 )
 from .smoothing import smoothing_kernel
@@ -60,11 +59,11 @@ BLOCK_CHUNK = 4
 
 
 @njit(cache=True)
-def max_neighbours(nbr_start):
+def max_neighbours(nbr_start, nbr_end):
     """Largest neighbour count of a particle (the pair kernels' buffer length)."""
     m = 0
-    for i in range(nbr_start.shape[0] - 1):
-        m = max(m, nbr_start[i + 1] - nbr_start[i])
+    for i in range(nbr_end.shape[0]):
+        m = max(m, nbr_end[i] - nbr_start[i])
     return m
 
 
@@ -199,7 +198,7 @@ class CpuBackend:
         self.last_perm: np.ndarray | None = None
         self._ghost_of = np.zeros((self.images.n, 0), np.int32)
         self._sorted = np.zeros(0, np.uint8)
-        self._nbr_buf = np.zeros(0, np.int32)
+        self._cand_max = 0
         self._grstab = np.zeros((0, 6))
         self._records = np.zeros(0)
         # force gather records (forces.py): False forces the per-array kernel
@@ -247,6 +246,10 @@ class CpuBackend:
         self.eos = np.ascontiguousarray(eos)
         self.use_stab = bool(np.any(self.xi_tab > 0.0))
         self.any_order1 = bool(np.any(self.order_tab == 1))
+        if not self.any_order1:
+            # no part uses Order 1: one zero row stands for B = 0 on every row (the kernels
+            # read row min(i, 0)), 72 B per particle less
+            state.B = np.zeros((1, 9))
         self.any_correction = bool(np.any(self.order_tab >= 0))
         self.use_cs = bool(np.any(self.acs_tab != 0.0))
         # force-record fields the neighbours need (forces_records_kernel): one qa, qb for
@@ -271,7 +274,6 @@ class CpuBackend:
         self._lazy: dict[str, np.ndarray] = {}
         self._hit = np.zeros(n, np.int64)
         self._vol = np.zeros(n)
-        self._nbr_start = np.zeros(n + 1, np.int64)
         self._sw = np.zeros(n)
         self._has_b = np.zeros(n, np.uint8)
         if self._sorted.shape[0] != n:
@@ -290,12 +292,11 @@ class CpuBackend:
 
     def _scratch_doubles(self, size: int, n_ext: int) -> np.ndarray:
         """The flat scratch buffer of the pair loops, of at least ``size`` doubles.  It
-        holds, one at a time, the classification's true-neighbour flags, the density and
-        correction records and the force records; each writer fills what it reads, so
-        nothing lives in it from one use to the next.  It is allocated once for the widest
-        force record of ``n_ext`` rows (10 % spare), whichever use comes first: growing it
-        step by step through the narrower uses left the freed blocks in the heap (peak
-        memory +100 B per particle)."""
+        holds, one at a time, the density and correction records and the force records;
+        each writer fills what it reads, so nothing lives in it from one use to the next.
+        It is allocated once for the widest force record of ``n_ext`` rows (10 % spare),
+        whichever use comes first: growing it step by step through the narrower uses left
+        the freed blocks in the heap (peak memory +100 B per particle)."""
         if self._records.shape[0] < size:
             widest = FORCE_RECORD if self._use_morris() else FORCE_RECORD_BASE
             self._records = np.zeros(int(max(size, n_ext * widest) * 1.1) + 64)
@@ -305,10 +306,6 @@ class CpuBackend:
         """Scratch ``(n_ext, width)`` view of the shared buffer (``_scratch_doubles``): 24
         doubles per row for the forces of a deck without the Morris term, 28 with it."""
         return self._scratch_doubles(n_ext * width, n_ext)[:n_ext * width].reshape(n_ext, width)
-
-    def _classify_flags(self, n_cand: int, n_ext: int) -> np.ndarray:
-        """One byte per candidate (true-neighbour flag) in the shared buffer."""
-        return self._scratch_doubles((n_cand + 7) // 8, n_ext).view(np.uint8)[:n_cand]
 
     # ------------------------------------------------------------------ neighbours
     def rebound(self, state: ParticleState) -> int:
@@ -349,7 +346,8 @@ class CpuBackend:
         ng = owner.shape[0]
         state.ghosts = GhostSet(owner=owner, plane=plane, x=np.zeros((ng, 3)),
                                 v=np.zeros((ng, 3)), sig=np.zeros((ng, 6)),
-                                dalpha=np.zeros((ng, 3)), B=np.zeros((ng, 9)),
+                                dalpha=np.zeros((ng, 3)),
+                                B=np.zeros((ng if self.any_order1 else 1, 9)),
                                 a=np.zeros((ng, 3)))
         self._ghost_of = ghost_of
         self._grstab = np.zeros((ng if self.use_stab or self.any_order1 else 0, 6))
@@ -375,26 +373,23 @@ class CpuBackend:
         if g.n:
             gh.ghost_positions(state.x, g.owner, g.plane, im.A, im.b, g.x)
         nb = state.neighbours
-        args = (nb.cand_start, nb.cand, state.x, state.h, state.active, g.x, g.owner)
-        mask = self._classify_flags(nb.cand.shape[0], state.n + g.n)
-        with numba.parallel_chunksize(CHUNK):
-            classify_pass(*args, self.lneigh, self._count, self._hred, self.dpnear,
-                          self.use_stab, mask)
+        if nb.nbr is not nb.cand:      # first cycle after a re-sort: every candidate unsplit
+            nb.nbr_end = nb.cand_start[1:].copy()
+            self._cand_max = max_neighbours(nb.cand_start, nb.cand_start[1:])
+        args = (nb.cand_start, nb.cand, nb.nbr_end, state.x, state.h, state.active, g.x,
+                g.owner)
+        with numba.parallel_chunksize(BLOCK_CHUNK):
+            classify_pass(*args, self.lneigh, self._cand_max, self._count, self._hred,
+                          self.dpnear, self.use_stab)
         if np.any(self._hred < state.h):
             state.h[:] = self._hred
-            with numba.parallel_chunksize(CHUNK):
-                classify_pass(*args, 0, self._count, self._hred, self.dpnear, self.use_stab,
-                              mask)
-        start = self._nbr_start
-        np.cumsum(self._count, out=start[1:])
-        total = int(start[-1])
-        if self._nbr_buf.shape[0] < total:   # sized to the true pairs, 10 % spare
-            self._nbr_buf = np.zeros(int(total * 1.1) + 16, np.int32)
-        nbr = self._nbr_buf[:total]
-        with numba.parallel_chunksize(CHUNK):
-            fill_true(nb.cand_start, nb.cand, mask, start, nbr)
-        nb.nbr_start = start
-        nb.nbr = nbr
+            with numba.parallel_chunksize(BLOCK_CHUNK):
+                classify_pass(*args, 0, self._cand_max, self._count, self._hred, self.dpnear,
+                              self.use_stab)
+        # the true neighbours of i are cand[cand_start[i]:nbr_end[i]]: the pair loops read
+        # them in place (no copy of the list)
+        nb.nbr_start = nb.cand_start
+        nb.nbr = nb.cand
 
     def update_ghosts(self, state: ParticleState) -> None:
         """Ghost positions and velocities from their owners (every cycle)."""
@@ -437,15 +432,16 @@ class CpuBackend:
                 pack_density_records(state.x, state.v, g.x, g.v, g.owner, state.h, self._vol,
                                      rec)
         with numba.parallel_chunksize(BLOCK_CHUNK):
-            correction_kernel(nb.nbr_start, nb.nbr, rec, state.active, state.part,
-                              self.order_tab, max_neighbours(nb.nbr_start), state.alpha,
+            correction_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, rec, state.active, state.part,
+                              self.order_tab, max_neighbours(nb.nbr_start, nb.nbr_end), state.alpha,
                               state.dalpha, state.B)
         with numba.parallel_chunksize(CHUNK):
             order_is_1(state.part, self.order_tab, self._has_b)
         if g.n and self.any_correction:   # Order -1 everywhere: ghosts keep their zeros
             im = self.images
             gh.ghost_vectors(state.dalpha, g.owner, g.plane, im.A, g.dalpha)
-            gh.ghost_matrices(state.B, g.owner, g.plane, im.A, g.B)
+            if self.any_order1:
+                gh.ghost_matrices(state.B, g.owner, g.plane, im.A, g.B)
 
     def density(self, state: ParticleState, dt1: float) -> None:
         """rho_old, velocity gradient, div v, |rot v|, mu_max and continuity rho (2.7)."""
@@ -469,13 +465,14 @@ class CpuBackend:
             # the kernel correction on the same geometry (Order 0/1 exactness at x^{n-1/2})
             al = self._scratch("alpha_mid", (state.n,))
             dal = self._scratch("dalpha_mid", (state.n, 3))
-            bm = self._scratch("b_mid", (state.n, 9))
+            bm = self._scratch("b_mid", state.B.shape)
             rec = self._record_buffer(state.n + g.n, DENSITY_RECORD)
             with numba.parallel_chunksize(CHUNK):
                 pack_density_records(xm, state.v, gxm, g.v, g.owner, state.h, self._vol, rec)
             with numba.parallel_chunksize(BLOCK_CHUNK):
-                correction_kernel(nb.nbr_start, nb.nbr, rec, state.active, state.part,
-                                  self.order_tab, max_neighbours(nb.nbr_start), al, dal, bm)
+                correction_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, rec, state.active,
+                                  state.part, self.order_tab,
+                                  max_neighbours(nb.nbr_start, nb.nbr_end), al, dal, bm)
         else:                      # Radioss: end-of-step geometry and its midpoint term
             xm, gxm, half = state.x, g.x, 0.5 * dt1
             al, dal, bm = state.alpha, state.dalpha, state.B
@@ -497,9 +494,9 @@ class CpuBackend:
         with numba.parallel_chunksize(CHUNK):
             pack_density_records(xm, state.v, gxm, gv, g.owner, state.h, self._vol, rec)
         with numba.parallel_chunksize(BLOCK_CHUNK):
-            density_kernel(nb.nbr_start, nb.nbr, rec, state.rho_old, state.active, al, dal, bm,
-                           dt1, half, max_neighbours(nb.nbr_start), state.grad_v, state.divv,
-                           state.rotv, state.mumax, state.rho)
+            density_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, rec, state.rho_old, state.active,
+                           al, dal, bm, dt1, half, max_neighbours(nb.nbr_start, nb.nbr_end),
+                           state.grad_v, state.divv, state.rotv, state.mumax, state.rho)
 
     def material(self, state: ParticleState, dt1: float) -> None:
         """Stress, energy-implicit EOS, eint and sound speed (2.8)."""
@@ -543,8 +540,8 @@ class CpuBackend:
                                    state.dalpha, g.dalpha, nu_tab, g.v, rec)
             isotropic = self._fluid_only and (morris or self._inviscid)
             with numba.parallel_chunksize(BLOCK_CHUNK):
-                forces_records_kernel(nb.nbr_start, nb.nbr, rec, state.active, morris,
-                                      max_neighbours(nb.nbr_start), self.any_correction,
+                forces_records_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, rec, state.active, morris,
+                                      max_neighbours(nb.nbr_start, nb.nbr_end), self.any_correction,
                                       isotropic, self.uniform_q, state.a, self.pvis,
                                       self.pmv)
             return
@@ -559,7 +556,7 @@ class CpuBackend:
         grstab = (self._grstab if self._grstab.shape[0] == g.n
                   else self._scratch("grstab_zero", (g.n, 6)))   # never written: zeros
         with numba.parallel_chunksize(CHUNK):
-            forces_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x,
+            forces_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, state.x, state.v, g.x,
                           gv_kin, g.owner, state.h,
                           state.rho, state.mass, self._vol, self._sw, state.c, state.alpha,
                           state.dalpha, state.B, self._has_b, state.sig, g.dalpha, g.B, g.sig,
@@ -594,7 +591,8 @@ class CpuBackend:
         if g.n:
             gh.ghost_vectors(fcopy, g.owner, g.plane, self.images.T, g.a)
         with numba.parallel_chunksize(CHUNK):
-            smoothing_kernel(nb.nbr_start, nb.nbr, state.x, state.v, g.x, g.v, g.owner, state.h,
+            smoothing_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, state.x, state.v, g.x, g.v,
+                             g.owner, state.h,
                              state.rho, state.mass, state.alpha, state.active, state.part,
                              self.order_tab, self.acs_tab, fcopy, g.a, dt12, state.a)
 

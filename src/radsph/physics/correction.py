@@ -28,7 +28,8 @@ DET_MIN = 1e-8
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
-def correction_kernel(nbr_start, nbr, rec, active, part, order_tab, nmax, alpha, dalpha, bmat):
+def correction_kernel(nbr_start, nbr_end, nbr, rec, active, part, order_tab, nmax, alpha, dalpha,
+                      bmat):
     """Neighbours read from the density records ``rec`` (density.py: x, v, h, V; V = 0 on
     inactive rows), packed with the current volumes ``m/rho``; ``nmax`` bounds a
     particle's neighbour count (blocks and buffer: pairs.py)."""
@@ -42,12 +43,13 @@ def correction_kernel(nbr_start, nbr, rec, active, part, order_tab, nmax, alpha,
             order = order_tab[part[i]]
             for a in range(3):
                 dalpha[i, a] = 0.0
+            ib = min(i, bmat.shape[0] - 1)   # one zero row: no Order 1 part (backend)
             for a in range(9):
-                bmat[i, a] = 0.0
+                bmat[ib, a] = 0.0
             alpha[i] = 1.0
             if order < 0:
                 continue
-            m = gather_neighbours(nbr_start, nbr, rec, i, buf, jbuf)
+            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf)
             if order == 0:
                 s = 0.0
                 g0 = 0.0

@@ -37,7 +37,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import FASTMATH
-from .pairs import BLOCK, buffered_pair, gather_neighbours
+from .pairs import BLOCK, buffered_pair, gather_neighbours, gradient_matrix
 
 # The sum reads x, v, h and V of every neighbour: packed first into one 64-byte record per
 # extended index (real rows, then ghosts) they cost one cache line per pair instead of four
@@ -70,7 +70,7 @@ def pack_density_records(x, v, gx, gv, gowner, h, vol_old, rec):
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
-def density_kernel(nbr_start, nbr, rec, rho_old, active, alpha, dalpha, bmat, dt1, half,
+def density_kernel(nbr_start, nbr_end, nbr, rec, rho_old, active, alpha, dalpha, bmat, dt1, half,
                    nmax, grad_v, divv, rotv, mumax, rho):
     """Neighbours are read from ``rec`` (``pack_density_records``); ``nmax`` bounds the
     neighbour count of a particle (blocks and buffer: pairs.py).  Because
@@ -86,20 +86,12 @@ def density_kernel(nbr_start, nbr, rec, rho_old, active, alpha, dalpha, bmat, dt
         for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
             if active[i] != 1:
                 continue
-            m = gather_neighbours(nbr_start, nbr, rec, i, buf, jbuf)
+            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf)
             al = alpha[i]
             da0 = dalpha[i, 0]
             da1 = dalpha[i, 1]
             da2 = dalpha[i, 2]
-            m00 = al + bmat[i, 0]
-            m01 = bmat[i, 1]
-            m02 = bmat[i, 2]
-            m10 = bmat[i, 3]
-            m11 = al + bmat[i, 4]
-            m12 = bmat[i, 5]
-            m20 = bmat[i, 6]
-            m21 = bmat[i, 7]
-            m22 = al + bmat[i, 8]
+            m00, m01, m02, m10, m11, m12, m20, m21, m22 = gradient_matrix(al, bmat, i)
             a00 = 0.0
             a01 = 0.0
             a02 = 0.0

@@ -39,7 +39,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import FASTMATH, kernel_w, kernel_w_dw
-from .pairs import BLOCK, buffered_pair, gather_neighbours
+from .pairs import BLOCK, buffered_pair, gather_neighbours, gradient_matrix
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -141,7 +141,7 @@ def stab_tensor_kernel(sig, active, part, xi_tab, dpnear, rstab, sstab):
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
-def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c,
+def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c,
                   alpha, dalpha, bmat, has_b, sig, gdalpha, gb, gsig, part, qa_tab, qb_tab,
                   active, use_stab, rstab, grstab, sstab, nu_tab, gvm, use_morris, force,
                   pvis, pmv):
@@ -186,15 +186,7 @@ def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c
         mui = rho[i] * nu_tab[part[i]]
         vi = vol[i]
         al = alpha[i]
-        m00 = al + bmat[i, 0]
-        m01 = bmat[i, 1]
-        m02 = bmat[i, 2]
-        m10 = bmat[i, 3]
-        m11 = al + bmat[i, 4]
-        m12 = bmat[i, 5]
-        m20 = bmat[i, 6]
-        m21 = bmat[i, 7]
-        m22 = al + bmat[i, 8]
+        m00, m01, m02, m10, m11, m12, m20, m21, m22 = gradient_matrix(al, bmat, i)
         dai0 = dalpha[i, 0]
         dai1 = dalpha[i, 1]
         dai2 = dalpha[i, 2]
@@ -212,7 +204,7 @@ def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c
         vi1 = v[i, 1]
         vi2 = v[i, 2]
         ssi = sstab[i]
-        for p in range(nbr_start[i], nbr_start[i + 1]):
+        for p in range(nbr_start[i], nbr_end[i]):
             j = nbr[p]
             if j < n:
                 o = j
@@ -226,7 +218,7 @@ def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c
                 um1 = u1
                 um2 = u2
                 da = dalpha[j]
-                bj = bmat[j]
+                bj = bmat[min(j, bmat.shape[0] - 1)]
                 sj = sig[j]
                 rj = rstab[j]
             else:
@@ -242,7 +234,7 @@ def forces_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c
                 um1 = vi1 - gvm[g, 1]
                 um2 = vi2 - gvm[g, 2]
                 da = gdalpha[g]
-                bj = gb[g]
+                bj = gb[min(g, gb.shape[0] - 1)]
                 sj = gsig[g]
                 rj = grstab[g]
             if active[o] != 1:
@@ -416,7 +408,7 @@ def pack_force_records(x, v, gx, gv, gowner, h, vol, sw, c, rho, mass, part, qa_
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
-def forces_records_kernel(nbr_start, nbr, rec, active, use_morris, nmax, corrected,
+def forces_records_kernel(nbr_start, nbr_end, nbr, rec, active, use_morris, nmax, corrected,
                           isotropic, uniform_q, force, pvis, pmv):
     """``forces_kernel`` for B = 0 and no Xi_Stab, reading neighbours from ``rec``
     (``pack_force_records``); blocks and neighbour buffer: pairs.py.  The
@@ -440,7 +432,7 @@ def forces_records_kernel(nbr_start, nbr, rec, active, use_morris, nmax, correct
             pmv[i] = 0.0
             if active[i] != 1:
                 continue
-            m = gather_neighbours(nbr_start, nbr, rec, i, buf, jbuf)
+            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf)
             vi0 = rec[i, 3]
             vi1 = rec[i, 4]
             vi2 = rec[i, 5]

@@ -8,8 +8,10 @@
   Ghost candidates (extended indices ``>= N``) follow the real ones: the own ghost and the
   ghosts of the real candidates, kept if ``|x_i - x'_j|^2 <= (1 + alpha)(h_i + h_j)^2``.
 * Every cycle: true neighbours = candidates with an active (owner) row and
-  ``|x_i - x_j| < h_i + h_j``; a particle with more than ``Lneigh`` of them has its ``h``
-  reduced to ``h_i d_L/(h_i + h_L)`` (``L``: its ``Lneigh``-th nearest by that ratio).
+  ``|x_i - x_j| < h_i + h_j``, moved to the front of the row's candidates (both parts
+  ascending), so the true list is a prefix of the candidate list; a particle with more
+  than ``Lneigh`` of them has its ``h`` reduced to ``h_i d_L/(h_i + h_L)`` (``L``: its
+  ``Lneigh``-th nearest by that ratio).
 * Re-sort criterion: ``MAJORD = |max dx - min dx|/2`` over active rows,
   ``dx = x - x_sort``; re-sort when ``sqrt(1 + alpha) h_sort - MAJORD <= h`` for a row, or
   when a row is active that was not at the last sort.
@@ -264,56 +266,79 @@ def _candidate_offset(x, h, gx, gowner, n, i, j):
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
-def classify_pass(cand_start, cand, x, h, active, gx, gowner, lneigh, count, hred, dpnear,
-                  want_dp, mask):
-    """Count the true neighbours of each active row (``count[i]``) and flag them in
-    ``mask`` (one byte per candidate).  ``hred[i]`` = h after the ``Lneigh`` reduction (or
-    h); ``dpnear[i] = min_j r/h_ij`` (0 without neighbour; only computed when ``want_dp``,
-    for Xi_Stab)."""
+def classify_pass(cand_start, cand, nbr_end, x, h, active, gx, gowner, lneigh, nmax, count,
+                  hred, dpnear, want_dp):
+    """Sort each active row's candidates into its true neighbours first, the others after,
+    both ascending, in place: the true neighbours of ``i`` are then
+    ``cand[cand_start[i]:nbr_end[i]]`` (``count[i]`` of them), the list the pair loops
+    read, with no second copy of it.  ``nbr_end[i]`` on entry marks the previous split
+    (``cand_start[i + 1]`` right after a re-sort); ``nmax`` bounds a row's candidates.
+
+    ``hred[i]`` = h after the ``Lneigh`` reduction (or h); ``dpnear[i] = min_j r/h_ij`` (0
+    without neighbour; only computed when ``want_dp``, for Xi_Stab)."""
     n = x.shape[0]
-    for i in prange(n):
-        count[i] = 0
-        hred[i] = h[i]
-        dpnear[i] = 0.0
-        if active[i] != 1:
-            continue
-        c = 0
-        best = 1e300
-        for p in range(cand_start[i], cand_start[i + 1]):
-            o, r2, s2 = _candidate_offset(x, h, gx, gowner, n, i, cand[p])
-            true = r2 < s2 and active[o] == 1
-            mask[p] = 1 if true else 0
-            if true:
-                c += 1
-                if want_dp:
+    nblk = (n + 63) // 64
+    for blk in prange(nblk):
+        flag = np.empty(max(nmax, 1), np.uint8)
+        seg = np.empty(max(nmax, 1), np.int32)
+        rest = np.empty(max(nmax, 1), np.int32)
+        for i in range(blk * 64, min(n, (blk + 1) * 64)):
+            count[i] = 0
+            hred[i] = h[i]
+            dpnear[i] = 0.0
+            p0 = cand_start[i]
+            p1 = cand_start[i + 1]
+            if active[i] != 1:
+                continue
+            pe = nbr_end[i]
+            # flag the candidates in their present order; most rows keep their split
+            c = 0
+            moved = 0
+            best = 1e300
+            for q in range(p1 - p0):
+                o, r2, s2 = _candidate_offset(x, h, gx, gowner, n, i, cand[p0 + q])
+                true = r2 < s2 and active[o] == 1
+                flag[q] = 1 if true else 0
+                c += 1 if true else 0
+                moved += 1 if true != (p0 + q < pe) else 0
+                if want_dp and true:
                     best = min(best, r2 / s2)
-        count[i] = c
-        if want_dp and c > 0:
-            dpnear[i] = 2.0 * np.sqrt(best)
-        if lneigh > 0 and c > lneigh:
-            rat = np.empty(c)
-            k = 0
-            for p in range(cand_start[i], cand_start[i + 1]):
-                o, r2, s2 = _candidate_offset(x, h, gx, gowner, n, i, cand[p])
-                if r2 < s2 and active[o] == 1:
+            if moved:
+                # merge the two ascending blocks back into one ascending list and split it
+                # again: true neighbours to the front, the others after, both ascending
+                for q in range(p1 - p0):
+                    seg[q] = cand[p0 + q]
+                na = pe - p0
+                ia = 0
+                ib = na
+                t = 0
+                r = 0
+                for _ in range(p1 - p0):
+                    if ib >= p1 - p0 or (ia < na and seg[ia] < seg[ib]):
+                        k = ia
+                        ia += 1
+                    else:
+                        k = ib
+                        ib += 1
+                    if flag[k]:
+                        cand[p0 + t] = seg[k]
+                        t += 1
+                    else:
+                        rest[r] = seg[k]
+                        r += 1
+                for q in range(r):
+                    cand[p0 + t + q] = rest[q]
+            nbr_end[i] = p0 + c
+            count[i] = c
+            if want_dp and c > 0:
+                dpnear[i] = 2.0 * np.sqrt(best)
+            if lneigh > 0 and c > lneigh:
+                rat = np.empty(c)
+                for k in range(c):
+                    o, r2, s2 = _candidate_offset(x, h, gx, gowner, n, i, cand[p0 + k])
                     rat[k] = np.sqrt(r2 / s2)
-                    k += 1
-            rat.sort()
-            hred[i] = h[i] * rat[lneigh - 1]
-
-
-@njit(parallel=True, cache=True, error_model="numpy")
-def fill_true(cand_start, cand, mask, nbr_start, nbr):
-    """Copy the candidates flagged by ``classify_pass`` into the CSR ``nbr`` (ascending;
-    ``nbr_start`` from its counts)."""
-    for i in prange(nbr_start.shape[0] - 1):
-        q = nbr_start[i]
-        if q == nbr_start[i + 1]:
-            continue
-        for p in range(cand_start[i], cand_start[i + 1]):
-            if mask[p]:
-                nbr[q] = cand[p]
-                q += 1
+                rat.sort()
+                hred[i] = h[i] * rat[lneigh - 1]
 
 
 @njit(parallel=True, cache=True)

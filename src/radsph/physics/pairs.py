@@ -24,7 +24,7 @@ BLOCK = 64
 
 
 @njit(cache=True, inline="always")
-def gather_neighbours(nbr_start, nbr, rec, i, buf, jbuf):
+def gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf):
     """Copy rows 0-7 of the active neighbours of ``i`` into the columns of ``buf``, their
     indices into ``jbuf``; return their number.  Rows deactivated after the classification
     (``V = 0``) are left out, as if not listed."""
@@ -36,7 +36,7 @@ def gather_neighbours(nbr_start, nbr, rec, i, buf, jbuf):
     vi2 = rec[i, 5]
     hi = rec[i, 6]
     m = 0
-    for p in range(nbr_start[i], nbr_start[i + 1]):
+    for p in range(nbr_start[i], nbr_end[i]):
         j = nbr[p]
         if rec[j, 7] == 0.0:
             continue
@@ -51,6 +51,17 @@ def gather_neighbours(nbr_start, nbr, rec, i, buf, jbuf):
         jbuf[m] = j
         m += 1
     return m
+
+
+@njit(cache=True, inline="always")
+def gradient_matrix(al, bmat, i):
+    """``alpha_i I + B_i`` (row-major 9-tuple), the matrix of the corrected gradient
+    ``G_i = (alpha_i I + B_i) g + W grad alpha_i`` (correction.py).  ``bmat`` may be one
+    shared zero row, when no part uses Order 1 (CpuBackend): row ``min(i, 0)`` is read."""
+    ib = min(np.int64(i), bmat.shape[0] - 1)
+    return (al + bmat[ib, 0], bmat[ib, 1], bmat[ib, 2],
+            bmat[ib, 3], al + bmat[ib, 4], bmat[ib, 5],
+            bmat[ib, 6], bmat[ib, 7], al + bmat[ib, 8])
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -19,8 +19,8 @@ from .kernel import FASTMATH, kernel_w
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
-def smoothing_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, alpha, active, part,
-                     order_tab, acs_tab, f_in, gf, dt12, force):
+def smoothing_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, alpha, active,
+                     part, order_tab, acs_tab, f_in, gf, dt12, force):
     n = x.shape[0]
     inv_dt = 1.0 / dt12
     for i in prange(n):
@@ -33,7 +33,7 @@ def smoothing_kernel(nbr_start, nbr, x, v, gx, gv, gowner, h, rho, mass, alpha, 
         s0 = 0.0
         s1 = 0.0
         s2 = 0.0
-        for p in range(nbr_start[i], nbr_start[i + 1]):
+        for p in range(nbr_start[i], nbr_end[i]):
             j = nbr[p]
             if j < n:
                 o = j

@@ -37,7 +37,7 @@ def test_extrapolated_velocity_is_limited_to_the_neighbourhood_range():
     a = np.zeros_like(x)
     for d, inside in ((0.0, True), (0.03, False)):
         x[i, 0] = d
-        vx, vy, vz = _extrapolated(i, 0, x, v, a, mass, rho, h, nonout, start, nbr,
+        vx, vy, vz = _extrapolated(i, 0, x, v, a, mass, rho, h, nonout, start, start[1:], nbr,
                                    x.shape[0], 1e-5, normal)
         lo = v[:i, 0].min()
         hi = v[:i, 0].max()
@@ -54,8 +54,8 @@ def test_decreasing_velocity_extrapolates_without_clipping_inside_the_range():
     x, v, mass, rho, h, nonout, start, nbr, normal = _line(grad=-10.0)
     i = x.shape[0] - 1
     x[i, 0] = 0.005
-    vx, _, _ = _extrapolated(i, 0, x, v, np.zeros_like(x), mass, rho, h, nonout, start, nbr,
-                             x.shape[0], 1e-5, normal)
+    vx, _, _ = _extrapolated(i, 0, x, v, np.zeros_like(x), mass, rho, h, nonout, start,
+                             start[1:], nbr, x.shape[0], 1e-5, normal)
     # u = 1 - 10 x: neighbours 1 .. 1.8; the extrapolation to x = +0.005 is below 1 (the
     # neighbourhood minimum is p's own 1.0): clipped at 1.0, never below the outflow 0
     assert vx == 1.0
@@ -81,7 +81,7 @@ def test_shared_gradient_records_give_the_row_by_row_extrapolation():
     rows = np.flatnonzero(nonout == 0)
     near = rng.choice(np.flatnonzero(nonout == 1), size=rows.size // 3)[
         rng.integers(0, rows.size // 3, rows.size)]          # many rows per particle
-    args = (x, v, a, mass, rho, h, nonout, start, nbr, n, 1e-4, normal)
+    args = (x, v, a, mass, rho, h, nonout, start, start[1:], nbr, n, 1e-4, normal)
     ref = np.array([_extrapolated(i, p, *args) for i, p in zip(rows, near, strict=True)])
     old = numba.get_num_threads()
     try:

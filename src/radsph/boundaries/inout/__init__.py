@@ -203,6 +203,7 @@ class InOutSet:
         nonout = self.nonout = non_outgoing(state, self.is_inlet_flag, self.nonout)
         nl = state.neighbours
         start = np.asarray(nl.nbr_start, np.int64)
+        end = np.asarray(nl.nbr_end, np.int64)
         nbr = np.asarray(nl.nbr)
         owner = np.asarray(state.ghosts.owner, np.int64)
         for c in outflows:
@@ -211,8 +212,8 @@ class InOutSet:
                 continue
             if start.shape[0] < state.n + 1:   # no neighbour lists: switch nothing off
                 continue
-            near, has = nearest_non_outgoing(rows, state.x, start, nbr, state.n, owner,
-                                             nonout)
+            near, has = nearest_non_outgoing(rows, state.x, start, end, nbr, state.n,
+                                             owner, nonout)
             self.nearest[rows] = near
             off = rows[has == 0]
             if off.size:

@@ -68,7 +68,7 @@ NGRAD = 18   # per nearest particle: u_p (3), limiter lo (3) and hi (3), grad u_
 
 
 @njit(cache=True)
-def _gradient_at(p, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12, out):
+def _gradient_at(p, x, v, a, mass, rho, h, nonout, nbr_start, nbr_end, nbr, n, dt12, out):
     """What the extrapolation needs from the nearest non-outgoing particle p, into
     ``out`` (NGRAD,): its predicted velocity ``u_p = v + a DT12``, the range (lo, hi) of
     ``u`` over p and the non-outgoing neighbours that build the gradient, and the
@@ -80,7 +80,7 @@ def _gradient_at(p, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12, out)
     hix, hiy, hiz = upx, upy, upz
     g00 = g01 = g02 = g10 = g11 = g12 = g20 = g21 = g22 = 0.0   # no (3, 3) per row
     wsum = mass[p] / rho[p] / (math.pi * h[p] ** 3)
-    for jj in range(nbr_start[p], nbr_start[p + 1]):
+    for jj in range(nbr_start[p], nbr_end[p]):
         j = nbr[jj]
         if j >= n or j == p or nonout[j] == 0:
             continue
@@ -139,13 +139,14 @@ def _extrapolated_from(i, p, x, zone_normal, g):
 
 
 @njit(cache=True)
-def _extrapolated(i, p, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12, zone_normal):
+def _extrapolated(i, p, x, v, a, mass, rho, h, nonout, nbr_start, nbr_end, nbr, n, dt12,
+                  zone_normal):
     """Velocity of zone row i extrapolated from its nearest non-outgoing particle p,
     ``v_i = v_p + grad v_p (x_i - x_p)``, each component limited to the range of the
     predicted velocities of p and the non-outgoing neighbours that build the gradient (a
     min-max limiter, beyond Radioss: docs/differences_from_radioss.md)."""
     g = np.empty(NGRAD)
-    _gradient_at(p, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12, g)
+    _gradient_at(p, x, v, a, mass, rho, h, nonout, nbr_start, nbr_end, nbr, n, dt12, g)
     return _extrapolated_from(i, p, x, zone_normal, g)
 
 
@@ -168,12 +169,12 @@ def _distinct(near, n):
 
 
 @njit(parallel=True, cache=True)
-def _extrapolate_parallel(rows, near, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12,
-                          zone_normal):
+def _extrapolate_parallel(rows, near, x, v, a, mass, rho, h, nonout, nbr_start, nbr_end, nbr,
+                          n, dt12, zone_normal):
     uniq, which = _distinct(near, x.shape[0])
     g = np.empty((uniq.shape[0], NGRAD))
     for u in prange(uniq.shape[0]):
-        _gradient_at(uniq[u], x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12, g[u])
+        _gradient_at(uniq[u], x, v, a, mass, rho, h, nonout, nbr_start, nbr_end, nbr, n, dt12, g[u])
     out = np.zeros((rows.shape[0], 3))
     for q in prange(rows.shape[0]):
         out[q, 0], out[q, 1], out[q, 2] = _extrapolated_from(rows[q], near[q], x,
@@ -182,12 +183,12 @@ def _extrapolate_parallel(rows, near, x, v, a, mass, rho, h, nonout, nbr_start, 
 
 
 @njit(cache=True)
-def _extrapolate_serial(rows, near, x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12,
+def _extrapolate_serial(rows, near, x, v, a, mass, rho, h, nonout, nbr_start, nbr_end, nbr, n, dt12,
                         zone_normal):
     uniq, which = _distinct(near, x.shape[0])
     g = np.empty((uniq.shape[0], NGRAD))
     for u in range(uniq.shape[0]):
-        _gradient_at(uniq[u], x, v, a, mass, rho, h, nonout, nbr_start, nbr, n, dt12, g[u])
+        _gradient_at(uniq[u], x, v, a, mass, rho, h, nonout, nbr_start, nbr_end, nbr, n, dt12, g[u])
     out = np.zeros((rows.shape[0], 3))
     for q in range(rows.shape[0]):
         out[q, 0], out[q, 1], out[q, 2] = _extrapolated_from(rows[q], near[q], x,
@@ -302,7 +303,8 @@ class OutletCondition(Condition):
         nl = state.neighbours
         vi = extrapolate_velocity(rows, p, state.x, state.v, state.a, state.mass, state.rho,
                                   state.h, nonout, np.asarray(nl.nbr_start, np.int64),
-                                  np.asarray(nl.nbr), state.n, dt12, state.zone_normal)
+                                  np.asarray(nl.nbr_end, np.int64), np.asarray(nl.nbr),
+                                  state.n, dt12, state.zone_normal)
         work = set_end_velocity(state, rows, vi, dt12)
         self.external_work += work
         return work

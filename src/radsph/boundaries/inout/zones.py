@@ -235,11 +235,11 @@ def non_outgoing(state, is_inlet_flag: np.ndarray, out: np.ndarray | None = None
 
 
 @njit(cache=True)
-def _nearest_of_row(i, x, nbr_start, nbr, n, ghost_owner, nonout):
+def _nearest_of_row(i, x, nbr_start, nbr_end, nbr, n, ghost_owner, nonout):
     best = math.inf
     nearest = -1
     has = 0
-    for jj in range(nbr_start[i], nbr_start[i + 1]):
+    for jj in range(nbr_start[i], nbr_end[i]):
         j = nbr[jj]
         if j == i:
             continue
@@ -259,22 +259,24 @@ def _nearest_of_row(i, x, nbr_start, nbr, n, ghost_owner, nonout):
 
 
 @njit(parallel=True, cache=True)
-def _nearest_parallel(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
+def _nearest_parallel(rows, x, nbr_start, nbr_end, nbr, n, ghost_owner, nonout):
     k = rows.shape[0]
     nearest = np.full(k, -1, np.int64)
     has = np.zeros(k, np.uint8)
     for q in prange(k):
-        nearest[q], has[q] = _nearest_of_row(rows[q], x, nbr_start, nbr, n, ghost_owner, nonout)
+        nearest[q], has[q] = _nearest_of_row(rows[q], x, nbr_start, nbr_end, nbr, n,
+                                             ghost_owner, nonout)
     return nearest, has
 
 
 @njit(cache=True)
-def _nearest_serial(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
+def _nearest_serial(rows, x, nbr_start, nbr_end, nbr, n, ghost_owner, nonout):
     k = rows.shape[0]
     nearest = np.full(k, -1, np.int64)
     has = np.zeros(k, np.uint8)
     for q in range(k):
-        nearest[q], has[q] = _nearest_of_row(rows[q], x, nbr_start, nbr, n, ghost_owner, nonout)
+        nearest[q], has[q] = _nearest_of_row(rows[q], x, nbr_start, nbr_end, nbr, n,
+                                             ghost_owner, nonout)
     return nearest, has
 
 
@@ -283,7 +285,7 @@ def _nearest_serial(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
 PARALLEL_MIN_ROWS = 1_000
 
 
-def nearest_non_outgoing(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
+def nearest_non_outgoing(rows, x, nbr_start, nbr_end, nbr, n, ghost_owner, nonout):
     """For each row: (nearest non-outgoing real true neighbour or -1, has any).
 
     Ghost neighbours (index >= n) count for "interacts with a non-outgoing particle"
@@ -291,4 +293,4 @@ def nearest_non_outgoing(rows, x, nbr_start, nbr, n, ghost_owner, nonout):
     is known).  Ties go to the lower index: lists are ascending and the test is strict.
     """
     kernel = _nearest_parallel if rows.shape[0] >= PARALLEL_MIN_ROWS else _nearest_serial
-    return kernel(rows, x, nbr_start, nbr, n, ghost_owner, nonout)
+    return kernel(rows, x, nbr_start, nbr_end, nbr, n, ghost_owner, nonout)
