@@ -137,6 +137,9 @@ class Simulation:
         self.shell_dt = shell_time_step(
             model, self.nodes.x, exclude=deactivated_shells(model, self.rbodies))
         self.walls = Walls(self.rwalls, self.contacts, self.rbodies)
+        # nodes that are not particles (walls, surfaces, rigid-body main nodes): the only
+        # rows of the node arrays the cycle works on (a particle moves in self.state)
+        self.other_nodes = np.flatnonzero(self.nodes.particle_row < 0)
         # nodes that are not particles move only when something drives them
         self.nodes_move = bool(self.impvels or self.rbodies or self.contacts
                                or np.any(self.nodes.v != 0.0))
@@ -208,7 +211,7 @@ class Simulation:
         be.forces(s)
         be.smoothing_length(s, dt1)
         tic = self._timed("forces", tic)
-        nodes.a[:] = 0.0
+        nodes.a[self.other_nodes] = 0.0
         for contact in self.contacts:  # meshed walls: forces before a = F/m
             contact.compute_forces(s, nodes, t, dt1)
         for body in self.rbodies:
@@ -235,7 +238,7 @@ class Simulation:
         dt12 = 0.5 * (dt1 + dt2)
         be.conservative_smoothing(s, dt12)
         acceleration_from_force(s.a, s.mass, s.active)
-        nodal_acceleration(nodes.a, nodes.mass)
+        nodal_acceleration(nodes.a, nodes.mass, self.other_nodes)
         tic = self._timed("forces", tic)
 
         self._kinematics(t, dt1, dt2, dt12)
@@ -257,7 +260,7 @@ class Simulation:
         # integration
         leapfrog(s.x, s.v, s.a, s.active, dt12, dt2)
         if self.nodes_move:
-            moving = nodes.particle_row < 0
+            moving = self.other_nodes
             nodes.v[moving] += nodes.a[moving] * dt12
             nodes.x[moving] += nodes.v[moving] * dt2
         if self.gravities:  # gravity work over the step, with v^{n+1/2}

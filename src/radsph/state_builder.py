@@ -162,8 +162,10 @@ def build_nodes(model: Model, state: ParticleState) -> NodeState:
     row = np.full(nn, -1, np.int64)
     if state.n:
         row[node_rows_of_ids(model, state.node_id)] = np.arange(state.n)
+    x0 = model.node_xyz.view()          # the starter positions: the model's, never written
+    x0.flags.writeable = False
     nodes = NodeState(x=model.node_xyz.copy(), v=np.zeros((nn, 3)), a=np.zeros((nn, 3)),
-                      mass=np.zeros(nn), x0=model.node_xyz.copy(), particle_row=row)
+                      mass=np.zeros(nn), x0=x0, particle_row=row)
     for rb in model.rbodies:
         k = model.node_index.get(rb.node_ID)
         if k is not None:

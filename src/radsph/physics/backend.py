@@ -29,8 +29,7 @@ from . import ghosts as gh
 from .correction import correction_kernel
 from .density import DENSITY_RECORD, density_kernel, pack_density_records
 from .forces import (
-    FORCE_RECORD,
-    FORCE_RECORD_BASE,
+    force_record_layout,
     forces_kernel,
     forces_records_kernel,
     pack_force_records,
@@ -196,7 +195,6 @@ class CpuBackend:
         self._morris_on = False
         self._gxmid = np.zeros((0, 3))
         self.last_perm: np.ndarray | None = None
-        self._ghost_of = np.zeros((self.images.n, 0), np.int32)
         self._sorted = np.zeros(0, np.uint8)
         self._cand_max = 0
         self._grstab = np.zeros((0, 6))
@@ -248,9 +246,11 @@ class CpuBackend:
         self.any_order1 = bool(np.any(self.order_tab == 1))
         if not self.any_order1:
             # no part uses Order 1: one zero row stands for B = 0 on every row (the kernels
-            # read row min(i, 0)), 72 B per particle less
+            # read row min(i, 0): pairs.shared_row), 72 B per particle less
             state.B = np.zeros((1, 9))
         self.any_correction = bool(np.any(self.order_tab >= 0))
+        if not self.any_correction:   # Order -1 everywhere: grad alpha = 0, one shared row
+            state.dalpha = np.zeros((1, 3))
         self.use_cs = bool(np.any(self.acs_tab != 0.0))
         # force-record fields the neighbours need (forces_records_kernel): one qa, qb for
         # all parts; fluid parts only (LAW6: spherical stress with Morris or nu = 0)
@@ -298,13 +298,14 @@ class CpuBackend:
         whichever use comes first: growing it step by step through the narrower uses left
         the freed blocks in the heap (peak memory +100 B per particle)."""
         if self._records.shape[0] < size:
-            widest = FORCE_RECORD if self._use_morris() else FORCE_RECORD_BASE
+            widest = max(self._force_layout()[1], DENSITY_RECORD)
             self._records = np.zeros(int(max(size, n_ext * widest) * 1.1) + 64)
         return self._records
 
     def _record_buffer(self, n_ext: int, width: int) -> np.ndarray:
-        """Scratch ``(n_ext, width)`` view of the shared buffer (``_scratch_doubles``): 24
-        doubles per row for the forces of a deck without the Morris term, 28 with it."""
+        """Scratch ``(n_ext, width)`` view of the shared buffer (``_scratch_doubles``): the
+        density records (8 doubles per row) or the force records (``_force_layout``: 13 to
+        28 doubles per row)."""
         return self._scratch_doubles(n_ext * width, n_ext)[:n_ext * width].reshape(n_ext, width)
 
     # ------------------------------------------------------------------ neighbours
@@ -349,17 +350,19 @@ class CpuBackend:
                                 dalpha=np.zeros((ng, 3)),
                                 B=np.zeros((ng if self.any_order1 else 1, 9)),
                                 a=np.zeros((ng, 3)))
-        self._ghost_of = ghost_of
         self._grstab = np.zeros((ng if self.use_stab or self.any_order1 else 0, 6))
         self.update_ghosts(state)
         # the old lists are dead now: freed before the new ones are built, so that a
         # re-sort does not hold two candidate lists at once (about 300 B per particle)
-        state.neighbours.cand = np.zeros(0, np.int32)
+        state.neighbours.cand = state.neighbours.nbr = np.zeros(0, np.int32)
         cs, cand = build_candidates(state.x, state.h, state.active, self.alpha_sort,
                                     self.nneigh, ghost_of, state.ghosts.x, owner,
                                     grid=(size, lo, dims, keys))
-        state.neighbours.cand_start = cs
-        state.neighbours.cand = cand
+        nb = state.neighbours
+        nb.cand_start = cs
+        nb.cand = cand
+        # one ascending block per row until the first classification splits it
+        nb.nbr_start, nb.nbr, nb.nbr_end = cs, cand, cs[1:].copy()
         state.x_sort[:] = state.x
         state.h_sort[:] = state.h
         self._sorted = state.active.copy()
@@ -373,9 +376,10 @@ class CpuBackend:
         if g.n:
             gh.ghost_positions(state.x, g.owner, g.plane, im.A, im.b, g.x)
         nb = state.neighbours
-        if nb.nbr is not nb.cand:      # first cycle after a re-sort: every candidate unsplit
+        if nb.nbr is not nb.cand or nb.nbr_end.shape[0] != state.n:
+            # lists from elsewhere (tests, an older checkpoint): one ascending block per row
             nb.nbr_end = nb.cand_start[1:].copy()
-            self._cand_max = max_neighbours(nb.cand_start, nb.cand_start[1:])
+        self._cand_max = max_neighbours(nb.cand_start, nb.cand_start[1:])
         args = (nb.cand_start, nb.cand, nb.nbr_end, state.x, state.h, state.active, g.x,
                 g.owner)
         with numba.parallel_chunksize(BLOCK_CHUNK):
@@ -439,7 +443,8 @@ class CpuBackend:
             order_is_1(state.part, self.order_tab, self._has_b)
         if g.n and self.any_correction:   # Order -1 everywhere: ghosts keep their zeros
             im = self.images
-            gh.ghost_vectors(state.dalpha, g.owner, g.plane, im.A, g.dalpha)
+            if state.dalpha.shape[0] == state.n:
+                gh.ghost_vectors(state.dalpha, g.owner, g.plane, im.A, g.dalpha)
             if self.any_order1:
                 gh.ghost_matrices(state.B, g.owner, g.plane, im.A, g.B)
 
@@ -517,6 +522,15 @@ class CpuBackend:
     def _use_morris(self) -> bool:
         return bool(self.morris_viscosity and np.any(self.nu_morris > 0.0))
 
+    def _force_layout(self, own_visc_velocity: bool = True) -> tuple[np.ndarray, int]:
+        """Record layout of the force fast path (forces.py): only the fields this deck's
+        parts need.  ``own_visc_velocity``: the Morris ghost velocity differs from the
+        artificial-viscosity one (TIED walls)."""
+        morris = self._use_morris()
+        isotropic = self._fluid_only and (morris or self._inviscid)
+        return force_record_layout(self.uniform_q, isotropic, self.any_correction, morris,
+                                   own_visc_velocity and self.has_tied)
+
     def forces(self, state: ParticleState) -> None:
         """state.a = SPH internal forces (2.9), artificial-viscosity power in self.pvis,
         Morris viscous power in self.pmv (LAW6, ``morris_viscosity``; ghosts carry the
@@ -531,19 +545,18 @@ class CpuBackend:
         morris = self._morris_on = self._use_morris()
         nu_tab = self.nu_morris if morris else self._nu_zero
         if self.use_records and not self.use_stab and not self.any_order1:
-            width = FORCE_RECORD if morris else FORCE_RECORD_BASE
+            lay, width = self._force_layout(gv_kin is not g.v)
             rec = self._record_buffer(state.n + g.n, width)
             with numba.parallel_chunksize(CHUNK):
                 pack_force_records(state.x, state.v, g.x, gv_kin, g.owner, state.h, self._vol,
                                    self._sw, state.c, state.rho, state.mass, state.part,
                                    self.qa_tab, self.qb_tab, state.sig, g.sig, state.alpha,
-                                   state.dalpha, g.dalpha, nu_tab, g.v, rec)
-            isotropic = self._fluid_only and (morris or self._inviscid)
+                                   state.dalpha, g.dalpha, nu_tab, g.v, lay, rec)
             with numba.parallel_chunksize(BLOCK_CHUNK):
-                forces_records_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, rec, state.active, morris,
-                                      max_neighbours(nb.nbr_start, nb.nbr_end), self.any_correction,
-                                      isotropic, self.uniform_q, state.a, self.pvis,
-                                      self.pmv)
+                forces_records_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, rec, lay,
+                                      float(self.qa_tab[0]), float(self.qb_tab[0]),
+                                      state.active, max_neighbours(nb.nbr_start, nb.nbr_end),
+                                      state.a, self.pvis, self.pmv)
             return
         rstab = self._scratch("rstab", (state.n, 6))
         sstab = self._scratch("sstab", (state.n,))

@@ -41,11 +41,12 @@ def correction_kernel(nbr_start, nbr_end, nbr, rec, active, part, order_tab, nma
             if active[i] != 1:
                 continue
             order = order_tab[part[i]]
-            for a in range(3):
-                dalpha[i, a] = 0.0
-            ib = min(i, bmat.shape[0] - 1)   # one zero row: no Order 1 part (backend)
-            for a in range(9):
-                bmat[ib, a] = 0.0
+            if dalpha.shape[0] == n:   # (else one shared zero row: no Order 0 part)
+                for a in range(3):
+                    dalpha[i, a] = 0.0
+            if bmat.shape[0] == n:   # (else one shared zero row: no Order 1 part, backend)
+                for a in range(9):
+                    bmat[i, a] = 0.0
             alpha[i] = 1.0
             if order < 0:
                 continue

@@ -37,7 +37,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import FASTMATH
-from .pairs import BLOCK, buffered_pair, gather_neighbours, gradient_matrix
+from .pairs import BLOCK, buffered_pair, gather_neighbours, gradient_matrix, shared_row
 
 # The sum reads x, v, h and V of every neighbour: packed first into one 64-byte record per
 # extended index (real rows, then ghosts) they cost one cache line per pair instead of four
@@ -88,9 +88,10 @@ def density_kernel(nbr_start, nbr_end, nbr, rec, rho_old, active, alpha, dalpha,
                 continue
             m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf)
             al = alpha[i]
-            da0 = dalpha[i, 0]
-            da1 = dalpha[i, 1]
-            da2 = dalpha[i, 2]
+            ia = shared_row(dalpha, i)
+            da0 = dalpha[ia, 0]
+            da1 = dalpha[ia, 1]
+            da2 = dalpha[ia, 2]
             m00, m01, m02, m10, m11, m12, m20, m21, m22 = gradient_matrix(al, bmat, i)
             a00 = 0.0
             a01 = 0.0

@@ -39,7 +39,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import FASTMATH, kernel_w, kernel_w_dw
-from .pairs import BLOCK, buffered_pair, gather_neighbours, gradient_matrix
+from .pairs import BLOCK, buffered_pair, gather_neighbours, gradient_matrix, shared_row
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -187,9 +187,10 @@ def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, v
         vi = vol[i]
         al = alpha[i]
         m00, m01, m02, m10, m11, m12, m20, m21, m22 = gradient_matrix(al, bmat, i)
-        dai0 = dalpha[i, 0]
-        dai1 = dalpha[i, 1]
-        dai2 = dalpha[i, 2]
+        ia = shared_row(dalpha, i)
+        dai0 = dalpha[ia, 0]
+        dai1 = dalpha[ia, 1]
+        dai2 = dalpha[ia, 2]
         qai = qa_tab[part[i]]
         qbi = qb_tab[part[i]]
         swi = sw[i]
@@ -217,8 +218,8 @@ def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, v
                 um0 = u0
                 um1 = u1
                 um2 = u2
-                da = dalpha[j]
-                bj = bmat[min(j, bmat.shape[0] - 1)]
+                da = dalpha[shared_row(dalpha, j)]
+                bj = bmat[shared_row(bmat, j)]
                 sj = sig[j]
                 rj = rstab[j]
             else:
@@ -347,82 +348,151 @@ def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, v
 #
 # The force sum reads some twenty values of every neighbour.  Gathered from separate
 # arrays that is some twelve cache misses per pair; packed first into one contiguous
-# record per extended index (real rows, then ghosts) it is three cache lines.  The fast
-# path covers Order -1 and 0 (B = 0 on every row) without Xi_Stab; Order 1 and Xi_Stab use
-# ``forces_kernel``.  Both give the same sums up to rounding (tests/physics/test_forces.py).
-# The Morris term adds four slots (mu, viscous velocity), packed only when it is on.
+# record per extended index (real rows, then ghosts) it is two or three cache lines.  The
+# fast path covers Order -1 and 0 (B = 0 on every row) without Xi_Stab; Order 1 and Xi_Stab
+# use ``forces_kernel``.  Both give the same sums up to rounding (tests/physics/test_forces.py).
+#
+# A record holds only the fields the deck needs (``force_record_layout``): 12 fixed slots
+# x(3) v(3) h vol sw c rho m, then, where needed, qa qb (parts with different artificial
+# viscosities), the stress (1 slot when every stress is spherical, else 6), alpha and
+# grad alpha (some part with Order 0), mu (Morris) and the Morris ghost velocity (TIED
+# walls, where it differs from the artificial-viscosity one).  The kernel's neighbour
+# buffer keeps one fixed row per field (``BUF_*``) whatever the record.
 
-# x(3) v(3) h vol sw c rho m qa qb sig(6) alpha grad_alpha(3) [mu v_visc(3): Morris only]
-FORCE_RECORD = 28
-FORCE_RECORD_BASE = 24   # width without the Morris slots (no LAW6 nu > 0, or Morris off)
+RECORD_FIXED = 12
+# rows of the neighbour buffer (after pairs.py rows 0-7 and 8-11 = sw c rho m)
+BUF_Q, BUF_SIG, BUF_COR, BUF_MU, BUF_VV, BUF_ROWS = 12, 14, 20, 24, 25, 28
+# entries of a layout: offsets in the record (-1: absent) and the stress slot count
+LAY_Q, LAY_SIG, LAY_NSIG, LAY_COR, LAY_MU, LAY_VV = range(6)
+
+
+def force_record_layout(uniform_q: bool, isotropic: bool, corrected: bool, morris: bool,
+                        own_visc_velocity: bool) -> tuple[np.ndarray, int]:
+    """``(layout, width)`` of the force records for these flags (module comment above)."""
+    lay = np.full(6, -1, np.int64)
+    w = RECORD_FIXED
+    if not uniform_q:
+        lay[LAY_Q], w = w, w + 2
+    lay[LAY_SIG] = w
+    lay[LAY_NSIG] = 1 if isotropic else 6
+    w += int(lay[LAY_NSIG])
+    if corrected:
+        lay[LAY_COR], w = w, w + 4
+    if morris:
+        lay[LAY_MU], w = w, w + 1
+        if own_visc_velocity:
+            lay[LAY_VV], w = w, w + 3
+    return lay, w
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def pack_force_records(x, v, gx, gv, gowner, h, vol, sw, c, rho, mass, part, qa_tab, qb_tab,
-                       sig, gsig, alpha, dalpha, gdalpha, nu_tab, gvm, rec):
+                       sig, gsig, alpha, dalpha, gdalpha, nu_tab, gvm, lay, rec):
     """One record per extended index ``j`` (ghost ``j >= N``: its own x, v, sig, grad alpha,
-    the owner's scalars).  ``vol`` is 0 on inactive rows and marks them in the record.
-    ``gv``: ghost velocity of the artificial viscosity, ``gvm`` of the Morris term (slot
-    25-27; a real row's own v).  Rows of a Morris LAW6 part (``nu_tab[part] > 0``) carry
-    the spherical part of their stress and ``mu = rho nu`` (slot 24; 0 elsewhere)."""
+    the owner's scalars), laid out by ``lay`` (``force_record_layout``).  ``vol`` is 0 on
+    inactive rows and marks them in the record.  ``gv``: ghost velocity of the artificial
+    viscosity, ``gvm`` of the Morris term (a real row's own v).  Rows of a Morris LAW6 part
+    (``nu_tab[part] > 0``) carry the spherical part of their stress and ``mu = rho nu``
+    (0 elsewhere).  With one stress slot it holds sig_xx, the spherical stress of every
+    row then."""
     n = x.shape[0]
+    o_q = lay[LAY_Q]
+    o_s = lay[LAY_SIG]
+    n_s = lay[LAY_NSIG]
+    o_c = lay[LAY_COR]
+    o_mu = lay[LAY_MU]
+    o_vv = lay[LAY_VV]
     for j in prange(n + gx.shape[0]):
         if j < n:
             o = np.int64(j)
             for a in range(3):
                 rec[j, a] = x[j, a]
                 rec[j, 3 + a] = v[j, a]
-                rec[j, 21 + a] = dalpha[j, a]
-                if rec.shape[1] > 24:
-                    rec[j, 25 + a] = v[j, a]
-            for a in range(6):
-                rec[j, 14 + a] = sig[j, a]
+            if o_c >= 0:
+                ja = shared_row(dalpha, j)
+                for a in range(3):
+                    rec[j, o_c + 1 + a] = dalpha[ja, a]
+            if o_vv >= 0:
+                for a in range(3):
+                    rec[j, o_vv + a] = v[j, a]
+            s0 = sig[j, 0]
+            s1 = sig[j, 1]
+            s2 = sig[j, 2]
+            s3 = sig[j, 3]
+            s4 = sig[j, 4]
+            s5 = sig[j, 5]
         else:
             g = j - n
             o = np.int64(gowner[g])
             for a in range(3):
                 rec[j, a] = gx[g, a]
                 rec[j, 3 + a] = gv[g, a]
-                rec[j, 21 + a] = gdalpha[g, a]
-                if rec.shape[1] > 24:
-                    rec[j, 25 + a] = gvm[g, a]
-            for a in range(6):
-                rec[j, 14 + a] = gsig[g, a]
+            if o_c >= 0:
+                for a in range(3):
+                    rec[j, o_c + 1 + a] = gdalpha[g, a]
+            if o_vv >= 0:
+                for a in range(3):
+                    rec[j, o_vv + a] = gvm[g, a]
+            s0 = gsig[g, 0]
+            s1 = gsig[g, 1]
+            s2 = gsig[g, 2]
+            s3 = gsig[g, 3]
+            s4 = gsig[g, 4]
+            s5 = gsig[g, 5]
         nu = nu_tab[part[o]]
-        if rec.shape[1] > 24:
-            rec[j, 24] = rho[o] * nu
+        if o_mu >= 0:
+            rec[j, o_mu] = rho[o] * nu
         if nu > 0.0:
-            sp = (rec[j, 14] + rec[j, 15] + rec[j, 16]) / 3.0
-            for a in range(3):
-                rec[j, 14 + a] = sp
-                rec[j, 17 + a] = 0.0
+            sp = (s0 + s1 + s2) / 3.0
+            s0 = sp
+            s1 = sp
+            s2 = sp
+            s3 = 0.0
+            s4 = 0.0
+            s5 = 0.0
+        rec[j, o_s] = s0
+        if n_s == 6:
+            rec[j, o_s + 1] = s1
+            rec[j, o_s + 2] = s2
+            rec[j, o_s + 3] = s3
+            rec[j, o_s + 4] = s4
+            rec[j, o_s + 5] = s5
         rec[j, 6] = h[o]
         rec[j, 7] = vol[o]
         rec[j, 8] = sw[o]
         rec[j, 9] = c[o]
         rec[j, 10] = rho[o]
         rec[j, 11] = mass[o]
-        rec[j, 12] = qa_tab[part[o]]
-        rec[j, 13] = qb_tab[part[o]]
-        rec[j, 20] = alpha[o]
+        if o_q >= 0:
+            rec[j, o_q] = qa_tab[part[o]]
+            rec[j, o_q + 1] = qb_tab[part[o]]
+        if o_c >= 0:
+            rec[j, o_c] = alpha[o]
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
-def forces_records_kernel(nbr_start, nbr_end, nbr, rec, active, use_morris, nmax, corrected,
-                          isotropic, uniform_q, force, pvis, pmv):
+def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, nmax, force,
+                          pvis, pmv):
     """``forces_kernel`` for B = 0 and no Xi_Stab, reading neighbours from ``rec``
-    (``pack_force_records``); blocks and neighbour buffer: pairs.py.  The
-    viscous term is branch-free: ``mu = min(0, .)`` makes ``Pi = 0`` for separating pairs,
-    and ``P_vis += min(0, F_v.(v_i - v_j)/2)``.  With ``use_morris`` the Morris term
-    (module docstring) is added, its power in ``pmv``.  Three flags say which record fields
-    the neighbours need, so that only those are copied: ``corrected`` (some part has
-    Order 0: alpha and grad alpha vary), ``isotropic`` (every stress is spherical, as for
-    Morris LAW6 parts: one pressure slot instead of six), ``uniform_q`` (one qa, qb for all
-    parts: the particle's own)."""
+    (``pack_force_records``, laid out by ``lay``); blocks and neighbour buffer: pairs.py.
+    The viscous term is branch-free: ``mu = min(0, .)`` makes ``Pi = 0`` for separating
+    pairs, and ``P_vis += min(0, F_v.(v_i - v_j)/2)``.  With a mu slot the Morris term
+    (module docstring) is added, its power in ``pmv``.  The layout says which fields the
+    neighbours need: qa, qb (else ``qa0``, ``qb0`` for all parts), one spherical stress
+    slot or six, alpha and grad alpha (some part with Order 0; else 1 and 0), the Morris
+    ghost velocity (else the record's v)."""
     n = force.shape[0]
-    morris = use_morris and rec.shape[1] > FORCE_RECORD_BASE
+    o_q = lay[LAY_Q]
+    o_s = lay[LAY_SIG]
+    o_c = lay[LAY_COR]
+    o_mu = lay[LAY_MU]
+    o_vv = lay[LAY_VV]
+    uniform_q = o_q < 0
+    isotropic = lay[LAY_NSIG] == 1
+    corrected = o_c >= 0
+    morris = o_mu >= 0
     for blk in prange((n + BLOCK - 1) // BLOCK):
-        buf = np.empty((FORCE_RECORD, max(nmax, 1)))
+        buf = np.empty((BUF_ROWS, max(nmax, 1)))
         jbuf = np.empty(max(nmax, 1), np.int64)
         for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
             force[i, 0] = 0.0
@@ -441,32 +511,37 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, active, use_morris, nmax
                 for f in range(8, 12):
                     buf[f, k] = rec[j, f]
                 if not uniform_q:
-                    buf[12, k] = rec[j, 12]
-                    buf[13, k] = rec[j, 13]
+                    buf[BUF_Q, k] = rec[j, o_q]
+                    buf[BUF_Q + 1, k] = rec[j, o_q + 1]
                 if isotropic:
-                    buf[14, k] = rec[j, 14]
+                    buf[BUF_SIG, k] = rec[j, o_s]
                 else:
-                    for f in range(14, 20):
-                        buf[f, k] = rec[j, f]
+                    for f in range(6):
+                        buf[BUF_SIG + f, k] = rec[j, o_s + f]
                 if corrected:
-                    for f in range(20, 24):
-                        buf[f, k] = rec[j, f]
+                    for f in range(4):
+                        buf[BUF_COR + f, k] = rec[j, o_c + f]
                 if morris:
-                    buf[24, k] = rec[j, 24]
-                    buf[25, k] = vi0 - rec[j, 25]
-                    buf[26, k] = vi1 - rec[j, 26]
-                    buf[27, k] = vi2 - rec[j, 27]
+                    buf[BUF_MU, k] = rec[j, o_mu]
+                    if o_vv >= 0:
+                        buf[BUF_VV, k] = vi0 - rec[j, o_vv]
+                        buf[BUF_VV + 1, k] = vi1 - rec[j, o_vv + 1]
+                        buf[BUF_VV + 2, k] = vi2 - rec[j, o_vv + 2]
+                    else:
+                        buf[BUF_VV, k] = buf[3, k]
+                        buf[BUF_VV + 1, k] = buf[4, k]
+                        buf[BUF_VV + 2, k] = buf[5, k]
             voli = rec[i, 7]
             swi = rec[i, 8]
             ci = rec[i, 9]
             rhoi = rec[i, 10]
             mi = rec[i, 11]
-            qai = rec[i, 12]
-            qbi = rec[i, 13]
-            al = rec[i, 20]
-            dai0 = rec[i, 21]
-            dai1 = rec[i, 22]
-            dai2 = rec[i, 23]
+            qai = qa0 if uniform_q else rec[i, o_q]
+            qbi = qb0 if uniform_q else rec[i, o_q + 1]
+            al = rec[i, o_c] if corrected else 1.0
+            dai0 = rec[i, o_c + 1] if corrected else 0.0
+            dai1 = rec[i, o_c + 2] if corrected else 0.0
+            dai2 = rec[i, o_c + 3] if corrected else 0.0
             t0 = 0.0
             t1 = 0.0
             t2 = 0.0
@@ -486,10 +561,10 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, active, use_morris, nmax
                 gi1 = al * g1 + w * dai1
                 gi2 = al * g2 + w * dai2
                 if corrected:
-                    aj = buf[20, k]
-                    gj0 = w * buf[21, k] - aj * g0
-                    gj1 = w * buf[22, k] - aj * g1
-                    gj2 = w * buf[23, k] - aj * g2
+                    aj = buf[BUF_COR, k]
+                    gj0 = w * buf[BUF_COR + 1, k] - aj * g0
+                    gj1 = w * buf[BUF_COR + 2, k] - aj * g1
+                    gj2 = w * buf[BUF_COR + 3, k] - aj * g2
                 else:
                     gj0 = -g0
                     gj1 = -g1
@@ -499,25 +574,25 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, active, use_morris, nmax
                 t1 += vv * gi1
                 t2 += vv * gi2
                 if isotropic:
-                    sp = vv * buf[14, k]
+                    sp = vv * buf[BUF_SIG, k]
                     q0 += sp * gj0
                     q1 += sp * gj1
                     q2 += sp * gj2
                 else:
-                    s0 = buf[14, k]
-                    s1 = buf[15, k]
-                    s2 = buf[16, k]
-                    s3 = buf[17, k]
-                    s4 = buf[18, k]
-                    s5 = buf[19, k]
+                    s0 = buf[BUF_SIG, k]
+                    s1 = buf[BUF_SIG + 1, k]
+                    s2 = buf[BUF_SIG + 2, k]
+                    s3 = buf[BUF_SIG + 3, k]
+                    s4 = buf[BUF_SIG + 4, k]
+                    s5 = buf[BUF_SIG + 5, k]
                     q0 += vv * (s0 * gj0 + s3 * gj1 + s5 * gj2)
                     q1 += vv * (s3 * gj0 + s1 * gj1 + s4 * gj2)
                     q2 += vv * (s5 * gj0 + s4 * gj1 + s2 * gj2)
                 rr = r2 + 0.01 * hij * hij
                 mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / rr
                 mu = min(mu, 0.0) * 0.5 * (swi + buf[8, k])
-                qa = qai if uniform_q else 0.5 * (qai + buf[12, k])
-                qb = qbi if uniform_q else 0.5 * (qbi + buf[13, k])
+                qa = qai if uniform_q else 0.5 * (qai + buf[BUF_Q, k])
+                qb = qbi if uniform_q else 0.5 * (qbi + buf[BUF_Q + 1, k])
                 cb = 0.5 * (ci + buf[9, k])
                 pi_ij = (qa * mu * mu - qb * cb * mu) * 2.0 / (rhoi + buf[10, k])
                 kk = -0.5 * mi * buf[11, k] * pi_ij
@@ -534,22 +609,29 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, active, use_morris, nmax
             fm2 = 0.0
             pm = 0.0
             if morris:
-                mui = rec[i, 24]
+                mui = rec[i, o_mu]
                 for k in range(m):
-                    km = mi * buf[11, k] * (mui + buf[24, k]) / (rhoi * buf[10, k]) * buf[0, k]
-                    w0 = buf[25, k]
-                    w1 = buf[26, k]
-                    w2 = buf[27, k]
+                    km = mi * buf[11, k] * (mui + buf[BUF_MU, k]) / (rhoi * buf[10, k]) * buf[0, k]
+                    w0 = buf[BUF_VV, k]
+                    w1 = buf[BUF_VV + 1, k]
+                    w2 = buf[BUF_VV + 2, k]
                     fm0 += km * w0
                     fm1 += km * w1
                     fm2 += km * w2
                     pm += 0.5 * km * (w0 * w0 + w1 * w1 + w2 * w2)
-            s0 = rec[i, 14]
-            s1 = rec[i, 15]
-            s2 = rec[i, 16]
-            s3 = rec[i, 17]
-            s4 = rec[i, 18]
-            s5 = rec[i, 19]
+            s0 = rec[i, o_s]
+            if isotropic:
+                s1 = s0
+                s2 = s0
+                s3 = 0.0
+                s4 = 0.0
+                s5 = 0.0
+            else:
+                s1 = rec[i, o_s + 1]
+                s2 = rec[i, o_s + 2]
+                s3 = rec[i, o_s + 3]
+                s4 = rec[i, o_s + 4]
+                s5 = rec[i, o_s + 5]
             f0 = (s0 * t0 + s3 * t1 + s5 * t2) - q0 + fv0 + fm0
             f1 = (s3 * t0 + s1 * t1 + s4 * t2) - q1 + fv1 + fm1
             f2 = (s5 * t0 + s4 * t1 + s2 * t2) - q2 + fv2 + fm2

@@ -82,9 +82,10 @@ def first_non_finite(arr2d, active):
 
 
 @njit(parallel=True, cache=True)
-def nodal_acceleration(a, mass):
-    """a = F / m on nodes with mass, 0 on the others [L T^-2]."""
-    for i in prange(a.shape[0]):
+def nodal_acceleration(a, mass, rows):
+    """a = F / m on the nodes ``rows`` with mass, 0 on the others [L T^-2]."""
+    for q in prange(rows.shape[0]):
+        i = rows[q]
         m = mass[i]
         for k in range(3):
             a[i, k] = a[i, k] / m if m > 0.0 else 0.0

@@ -219,20 +219,22 @@ def build_candidates(x, h, active, alpha, nneigh, ghost_of, gx, gowner, grid=Non
     fac2 = 1.0 + alpha
     full = np.zeros(n, np.int64)
     _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full)
-    rcount = np.minimum(full, nneigh)
     rstart = np.zeros(n + 1, np.int64)
-    _prefix(rcount, rstart)
+    _prefix(np.minimum(full, nneigh), rstart)
     rcand = np.zeros(int(rstart[-1]), np.int32)
     _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, rstart, rcand)
     if gowner.shape[0] == 0:
         return rstart, rcand
+    # (the count arrays are reused in place: this is the peak of a re-sort)
+    rcount = np.minimum(full, nneigh, out=full)
     gcount = np.zeros(n, np.int64)
     box = ghost_boxes(ghost_of, gx, n)
     hmax = float(h[gowner].max())
     _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, box, hmax, rstart,
                 rcand, gcount, False)
+    gcount += rcount              # the full counts (the fill pass rewrites gcount)
     start = np.zeros(n + 1, np.int64)
-    _prefix(rcount + gcount, start)
+    _prefix(gcount, start)
     # the real list grows in place into the full one (realloc; no second list alive at
     # once: about 250 B per particle less at the peak of a re-sort), the real blocks are
     # moved to their final offsets, and the ghost pass reads each row's real candidates

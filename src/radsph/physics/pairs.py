@@ -54,11 +54,19 @@ def gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf):
 
 
 @njit(cache=True, inline="always")
+def shared_row(arr, i):
+    """Row of particle ``i`` in ``arr``, or row 0 when ``arr`` is one row shared by every
+    particle (the zero B of decks without Order 1, the zero grad alpha of decks without
+    Order 0: CpuBackend)."""
+    return min(np.int64(i), arr.shape[0] - 1)
+
+
+@njit(cache=True, inline="always")
 def gradient_matrix(al, bmat, i):
     """``alpha_i I + B_i`` (row-major 9-tuple), the matrix of the corrected gradient
     ``G_i = (alpha_i I + B_i) g + W grad alpha_i`` (correction.py).  ``bmat`` may be one
     shared zero row, when no part uses Order 1 (CpuBackend): row ``min(i, 0)`` is read."""
-    ib = min(np.int64(i), bmat.shape[0] - 1)
+    ib = shared_row(bmat, i)
     return (al + bmat[ib, 0], bmat[ib, 1], bmat[ib, 2],
             bmat[ib, 3], al + bmat[ib, 4], bmat[ib, 5],
             bmat[ib, 6], bmat[ib, 7], al + bmat[ib, 8])
