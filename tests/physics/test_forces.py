@@ -215,3 +215,24 @@ def test_force_record_shortcuts_match_the_general_copy(order):
     assert np.any(results[0]["pvis"] < 0.0) and np.any(results[0]["pmv"] < 0.0)
     for k, ref in results[0].items():
         assert np.max(np.abs(results[1][k] - ref)) <= 1e-12 * np.abs(ref).max(), k
+
+
+@pytest.mark.parametrize("xi_stab", [0.0, 0.2])
+def test_shared_zero_rows_equal_full_arrays(xi_stab):
+    """Under Order -1 the backend keeps B and grad alpha as one shared zero row (72 + 24 B
+    per particle less); the kernels read row 0 for every particle.  The step gives the same
+    bits as with full zero arrays, on the record path and on the general one (Xi_Stab), with
+    a SLIDE plane's ghosts."""
+    planes = SymmetryPlanes(origin=[[0, 0, 0.02]], normal=[[0, 0, 1]], tied=[False], ilev=[1])
+    results = []
+    for shared in (True, False):
+        st, be = _cloud(order=-1, planes=planes, xi_stab=xi_stab)
+        assert st.B.shape == (1, 9) and st.dalpha.shape == (1, 3)
+        if not shared:
+            st.B = np.zeros((st.n, 9))
+            st.dalpha = np.zeros((st.n, 3))
+        _cycle(st, be)
+        results.append({k: getattr(st, k).copy() for k in ("a", "rho", "grad_v", "sig")})
+    assert np.any(results[0]["a"] != 0.0)
+    for k in results[0]:
+        assert np.array_equal(results[0][k], results[1][k]), k

@@ -403,42 +403,31 @@ def pack_force_records(x, v, gx, gv, gowner, h, vol, sw, c, rho, mass, part, qa_
     o_mu = lay[LAY_MU]
     o_vv = lay[LAY_VV]
     for j in prange(n + gx.shape[0]):
+        # a real row reads its own arrays, a ghost its mirrored ones and its owner's scalars
         if j < n:
             o = np.int64(j)
-            for a in range(3):
-                rec[j, a] = x[j, a]
-                rec[j, 3 + a] = v[j, a]
-            if o_c >= 0:
-                ja = shared_row(dalpha, j)
-                for a in range(3):
-                    rec[j, o_c + 1 + a] = dalpha[ja, a]
-            if o_vv >= 0:
-                for a in range(3):
-                    rec[j, o_vv + a] = v[j, a]
-            s0 = sig[j, 0]
-            s1 = sig[j, 1]
-            s2 = sig[j, 2]
-            s3 = sig[j, 3]
-            s4 = sig[j, 4]
-            s5 = sig[j, 5]
+            r = o
+            xs, vs, ds, ws, ss = x, v, dalpha, v, sig
         else:
-            g = j - n
-            o = np.int64(gowner[g])
+            r = np.int64(j - n)
+            o = np.int64(gowner[r])
+            xs, vs, ds, ws, ss = gx, gv, gdalpha, gvm, gsig
+        for a in range(3):
+            rec[j, a] = xs[r, a]
+            rec[j, 3 + a] = vs[r, a]
+        if o_c >= 0:
+            ra = shared_row(ds, r)
             for a in range(3):
-                rec[j, a] = gx[g, a]
-                rec[j, 3 + a] = gv[g, a]
-            if o_c >= 0:
-                for a in range(3):
-                    rec[j, o_c + 1 + a] = gdalpha[g, a]
-            if o_vv >= 0:
-                for a in range(3):
-                    rec[j, o_vv + a] = gvm[g, a]
-            s0 = gsig[g, 0]
-            s1 = gsig[g, 1]
-            s2 = gsig[g, 2]
-            s3 = gsig[g, 3]
-            s4 = gsig[g, 4]
-            s5 = gsig[g, 5]
+                rec[j, o_c + 1 + a] = ds[ra, a]
+        if o_vv >= 0:
+            for a in range(3):
+                rec[j, o_vv + a] = ws[r, a]
+        s0 = ss[r, 0]
+        s1 = ss[r, 1]
+        s2 = ss[r, 2]
+        s3 = ss[r, 3]
+        s4 = ss[r, 4]
+        s5 = ss[r, 5]
         nu = nu_tab[part[o]]
         if o_mu >= 0:
             rec[j, o_mu] = rho[o] * nu
