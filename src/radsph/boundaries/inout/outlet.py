@@ -43,7 +43,6 @@ from radsph.boundaries.inout.zones import (
     PARALLEL_MIN_ROWS,
     Condition,
     in_box,
-    outlet_zone,
     set_end_velocity,
 )
 
@@ -51,6 +50,26 @@ from radsph.boundaries.inout.zones import (
 def pressure_of(sig: np.ndarray) -> np.ndarray:
     """p = -(sxx + syy + szz)/3."""
     return -(sig[..., 0] + sig[..., 1] + sig[..., 2]) / 3.0
+
+
+@njit(parallel=True, cache=True)
+def _mark_outflow_zone(rows, d, n, dist, flag, first, v, sig, zone, zone_normal, zone_dist,
+                       veln_old):
+    """Zone flag, outgoing normal ``-n`` and distance of the candidates ``rows`` inside the
+    zone ``-Dist < d < 0``; SPHVELN ``(v . (-n), p)`` of those upstream (``0 <= d``, within
+    reach) and, on the first call, of the zone ones (3.5).  ``rows`` are distinct."""
+    for q in prange(rows.shape[0]):
+        i = rows[q]
+        dq = d[q]
+        in_zone = (dq < 0.0) and (dq > -dist)
+        if in_zone:
+            zone[i] = flag
+            zone_dist[i] = dq
+            for a in range(3):
+                zone_normal[i, a] = -n[q, a]
+        if (in_zone and first) or (dq >= 0.0 and dq < FAR):
+            veln_old[i, 0] = (v[i, 0] * -n[q, 0] + v[i, 1] * -n[q, 1]) + v[i, 2] * -n[q, 2]
+            veln_old[i, 1] = -(sig[i, 0] + sig[i, 1] + sig[i, 2]) / 3.0
 
 
 def impose_pressure(state, rows: np.ndarray, p_new: np.ndarray) -> float:
@@ -234,20 +253,9 @@ class OutletCondition(Condition):
             verts, rows, d, n = near
             keep = in_box(state.x, rows, verts, self.Dist)
             rows, d, n = rows[keep], d[keep], n[keep]
-        inz = outlet_zone(d, self.Dist)
-        zr = rows[inz]
-        out_n = -n
-        state.zone[zr] = self.zone_flag
-        state.zone_normal[zr] = out_n[inz]
-        state.zone_dist[zr] = d[inz]
-        if self.first_call and zr.size:
-            state.veln_old[zr, 0] = np.sum(state.v[zr] * out_n[inz], axis=1)
-            state.veln_old[zr, 1] = pressure_of(state.sig[zr])
-        up = (d >= 0.0) & (d < FAR)
-        ur = rows[up]
-        if ur.size:
-            state.veln_old[ur, 0] = np.sum(state.v[ur] * out_n[up], axis=1)
-            state.veln_old[ur, 1] = pressure_of(state.sig[ur])
+        _mark_outflow_zone(rows, d, n, float(self.Dist), self.zone_flag, self.first_call,
+                           state.v, state.sig, state.zone, state.zone_normal, state.zone_dist,
+                           state.veln_old)
         self.first_call = False
 
     # (verts, rows, d, n) left by the crossing count for ``classify`` of the same cycle

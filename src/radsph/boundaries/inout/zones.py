@@ -171,32 +171,43 @@ def _rows_in_box(part, active, x, p, lo, hi):
     return rows
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def reset_zones(zone, part, of_condition):
     """``zone = 0`` on the rows of the parts with ``of_condition[part]``."""
-    for i in range(zone.shape[0]):
+    for i in prange(zone.shape[0]):
         if of_condition[part[i]]:
             zone[i] = 0
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def _rows_by_zone(zone, nflags):
     """Ascending rows of each zone flag 1..nflags, as one array and offsets (one pass to
-    count, one to fill: ``rows[start[k]:start[k + 1]]`` are the rows of flag k + 1)."""
+    count per block of rows, one to fill at the block's offset, blocks in parallel:
+    ``rows[start[k]:start[k + 1]]`` are the rows of flag k + 1)."""
+    n = zone.shape[0]
+    nblk = max((n + 4095) // 4096, 1)
+    cnt = np.zeros((nblk, nflags), np.int64)
+    for b in prange(nblk):
+        for i in range(b * 4096, min(n, b * 4096 + 4096)):
+            z = zone[i]
+            if 0 < z <= nflags:
+                cnt[b, z - 1] += 1
     start = np.zeros(nflags + 1, np.int64)
-    for i in range(zone.shape[0]):
-        z = zone[i]
-        if 0 < z <= nflags:
-            start[z] += 1
+    off = np.zeros((nblk, nflags), np.int64)
     for k in range(nflags):
-        start[k + 1] += start[k]
-    fill = start[:nflags].copy()
+        s = start[k]
+        for b in range(nblk):
+            off[b, k] = s
+            s += cnt[b, k]
+        start[k + 1] = s
     rows = np.empty(start[nflags], np.int64)
-    for i in range(zone.shape[0]):
-        z = zone[i]
-        if 0 < z <= nflags:
-            rows[fill[z - 1]] = i
-            fill[z - 1] += 1
+    for b in prange(nblk):
+        fill = off[b].copy()
+        for i in range(b * 4096, min(n, b * 4096 + 4096)):
+            z = zone[i]
+            if 0 < z <= nflags:
+                rows[fill[z - 1]] = i
+                fill[z - 1] += 1
     return rows, start
 
 
@@ -206,9 +217,9 @@ def rows_by_zone(zone, nflags: int) -> list[np.ndarray]:
     return [rows[start[k]:start[k + 1]] for k in range(nflags)]
 
 
-@njit(cache=True)
+@njit(parallel=True, cache=True)
 def _non_outgoing(active, zone, is_inlet_flag, out):
-    for i in range(active.shape[0]):
+    for i in prange(active.shape[0]):
         out[i] = 1 if active[i] == 1 and is_inlet_flag[zone[i]] else 0
 
 
