@@ -32,6 +32,16 @@ shifting 0.075: none converges the profile.  On the disordered positions of a ru
 the exact parabola imposed, the Morris force of the rows within 2 h of a wall is 0.45-0.73
 of mu u'' (0.96-0.98 in the middle rows), but correcting that static error does not move
 the dynamic profile.
+
+Session 5: the wall layer that is too fast keeps the same physical thickness, about
+0.2 H, at every resolution (rows within 0.02 m of a wall: u/u_exact 1.47 and 1.09 at
+H/dx = 10; 1.54, 1.17, 1.04 at 12; 1.57, 1.36, 1.17, 1.05 at 20), so it is not a layer of
+a few h.  The pressure in that layer is higher than in the core by 170 Pa (H/dx = 10),
+300 Pa (12) and 270 Pa (20), although a developed flow has no pressure across the
+channel.  Order 0 (the Radioss default for a blank field) makes the core right (0.98-1.0
+of the exact profile) but the wall rows faster (1.58 at H/dx = 12) and the near-wall
+pressure excess larger (+400 Pa): L2 0.075 at H/dx = 10, 0.090 at 12 (Order -1: 0.078 and
+0.078).
 """
 
 from __future__ import annotations
