@@ -129,11 +129,12 @@ class CpuBackend:
       plane (walls 1.6, for every ``Ilev``, decisions.md 9), then applies the re-sort test of
       sec. 2.4 (always True before the first re-sort or when a row became active).
     * ``resort(state)``: rebounds crossed particles, permutes the rows into cell order
-      (``state.permute``; the permutation is kept in ``self.last_perm`` and returned, new
-      row k = old row perm[k]), selects the ghosts, builds the candidate CSR (real then
-      ghost extended indices), stores ``x_sort``, ``h_sort``.
-    * ``classify(state)``: refreshes ghost positions, builds the true-neighbour CSR
-      (``r < h_i + h_j``, active), reduces h of rows with more than ``Lneigh`` neighbours.
+      (``state.permute``; the permutation is returned, new row k = old row perm[k]),
+      selects the ghosts, builds the candidate CSR (real then ghost extended indices),
+      stores ``x_sort``, ``h_sort``.
+    * ``classify(state)``: refreshes ghost positions, moves each row's true neighbours
+      (``r < h_i + h_j``, active) to the front of its candidates (``nbr_end``), reduces h
+      of rows with more than ``Lneigh`` neighbours.
     * ``update_ghosts(state)``: ghost x and v from their owners.
     * ``correction(state)``: alpha, dalpha, B (Order -1/0/1), mirrored onto the ghosts.
     * ``density(state, dt1)``: ``rho_old = rho``; grad_v, divv, rotv, mumax; continuity rho,
@@ -194,7 +195,6 @@ class CpuBackend:
         self.morris_viscosity = True
         self._morris_on = False
         self._gxmid = np.zeros((0, 3))
-        self.last_perm: np.ndarray | None = None
         self._sorted = np.zeros(0, np.uint8)
         self._cand_max = 0
         self._grstab = np.zeros((0, 6))
@@ -268,11 +268,11 @@ class CpuBackend:
         self.pmv = np.zeros(n)
         self.dpnear = np.zeros(n)
         self.dt_particle = np.full(n, np.inf)
-        self._count = np.zeros(n, np.int64)
+        self._count = np.zeros(n, np.int32)
         self._hred = np.zeros(n)
-        self._flag = np.zeros(n, np.int64)
+        self._flag = np.zeros(n, np.uint8)
         self._lazy: dict[str, np.ndarray] = {}
-        self._hit = np.zeros(n, np.int64)
+        self._hit = np.zeros(n, np.uint8)   # reflections of the row (one per plane at most)
         self._vol = np.zeros(n)
         self._sw = np.zeros(n)
         self._has_b = np.zeros(n, np.uint8)
@@ -339,7 +339,6 @@ class CpuBackend:
         size, lo, dims, keys = cell_grid(state.x, state.h, state.active, self.alpha_sort)
         perm = cell_permutation(keys)
         state.permute(perm)
-        self.last_perm = perm
         keys = keys[perm]
         owner, plane, ghost_of = gh.select_ghost_owners(state.x, state.h, state.active,
                                                         self.planes, self.alpha_sort,
