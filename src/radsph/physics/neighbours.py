@@ -267,6 +267,56 @@ def _candidate_offset(x, h, gx, gowner, n, i, j):
     return o, dx0 * dx0 + dx1 * dx1 + dx2 * dx2, s * s
 
 
+@njit(cache=True, inline="always")
+def _first_ghost(cand, a, b, n):
+    """First position in the ascending ``cand[a:b]`` holding a ghost (index >= n), or b."""
+    lo = a
+    hi = b
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if cand[mid] < n:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def _flag_block(x, h, active, gx, gowner, n, cand, i, a, b, p0, flag, want_dp, ghosts):
+    """True-neighbour flags of the candidates ``cand[a:b]`` of row i into ``flag[p - p0]``:
+    all real rows, or (``ghosts``) all ghosts (extended index >= n: the ghost's position,
+    its owner's h and activity).  Returns their count and ``min r^2/(h_i + h_j)^2``
+    (1e300: none, or not ``want_dp``).  ``ghosts`` does not change inside the loop, which
+    the compiler splits in two loops without a branch."""
+    c = 0
+    best = 1e300
+    xi0 = x[i, 0]
+    xi1 = x[i, 1]
+    xi2 = x[i, 2]
+    hi = h[i]
+    for p in range(a, b):
+        if ghosts:
+            g = cand[p] - n
+            o = gowner[g]
+            d0 = xi0 - gx[g, 0]
+            d1 = xi1 - gx[g, 1]
+            d2 = xi2 - gx[g, 2]
+        else:
+            o = cand[p]
+            d0 = xi0 - x[o, 0]
+            d1 = xi1 - x[o, 1]
+            d2 = xi2 - x[o, 2]
+        s = hi + h[o]
+        r2 = d0 * d0 + d1 * d1 + d2 * d2
+        s2 = s * s
+        true = (r2 < s2) & (active[o] == 1)
+        flag[p - p0] = 1 if true else 0
+        c += 1 if true else 0
+        if want_dp:
+            best = min(best, r2 / s2 if true else 1e300)
+    return c, best
+
+
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def classify_pass(cand_start, cand, nbr_end, x, h, active, gx, gowner, lneigh, nmax, count,
                   hred, dpnear, want_dp):
@@ -293,18 +343,22 @@ def classify_pass(cand_start, cand, nbr_end, x, h, active, gx, gowner, lneigh, n
             if active[i] != 1:
                 continue
             pe = nbr_end[i]
-            # flag the candidates in their present order; most rows keep their split
-            c = 0
-            moved = 0
-            best = 1e300
-            for q in range(p1 - p0):
-                o, r2, s2 = _candidate_offset(x, h, gx, gowner, n, i, cand[p0 + q])
-                true = r2 < s2 and active[o] == 1
-                flag[q] = 1 if true else 0
-                c += 1 if true else 0
-                moved += 1 if true != (p0 + q < pe) else 0
-                if want_dp and true:
-                    best = min(best, r2 / s2)
+            # flag the candidates in their present order (most rows keep their split): each
+            # block is ascending, its real rows (< n) before its ghosts, so four loops
+            # without a branch on the index
+            pr = _first_ghost(cand, p0, pe, n)
+            pg = _first_ghost(cand, pe, p1, n)
+            c0, b0 = _flag_block(x, h, active, gx, gowner, n, cand, i, p0, pr, p0, flag,
+                                 want_dp, False)
+            c1, b1 = _flag_block(x, h, active, gx, gowner, n, cand, i, pr, pe, p0, flag,
+                                 want_dp, True)
+            c2, b2 = _flag_block(x, h, active, gx, gowner, n, cand, i, pe, pg, p0, flag,
+                                 want_dp, False)
+            c3, b3 = _flag_block(x, h, active, gx, gowner, n, cand, i, pg, p1, p0, flag,
+                                 want_dp, True)
+            c = c0 + c1 + c2 + c3
+            moved = (pe - p0) - (c0 + c1) + (c2 + c3)   # true ones that left + new ones
+            best = min(min(b0, b1), min(b2, b3))
             if moved:
                 # merge the two ascending blocks back into one ascending list and split it
                 # again: true neighbours to the front, the others after, both ascending
