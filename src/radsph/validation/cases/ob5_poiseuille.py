@@ -41,7 +41,11 @@ a few h.  The pressure in that layer is higher than in the core by 170 Pa (H/dx 
 channel.  Order 0 (the Radioss default for a blank field) makes the core right (0.98-1.0
 of the exact profile) but the wall rows faster (1.58 at H/dx = 12) and the near-wall
 pressure excess larger (+400 Pa): L2 0.075 at H/dx = 10, 0.090 at 12 (Order -1: 0.078 and
-0.078).
+0.078).  The excess is made at the inlet: at H/dx = 20 the wall row is 412 Pa above the
+centre at x = 0.02-0.06 m, just after the zone (where the wall row has slowed from the
+imposed U to 0.49 m/s), and 230-360 Pa above it all the way to x = 0.65 m: the compression
+of the wall rows that the uniform inlet velocity forces, kept by the parallel flow
+(div v = 0).
 """
 
 from __future__ import annotations
