@@ -45,7 +45,11 @@ pressure excess larger (+400 Pa): L2 0.075 at H/dx = 10, 0.090 at 12 (Order -1: 
 centre at x = 0.02-0.06 m, just after the zone (where the wall row has slowed from the
 imposed U to 0.49 m/s), and 230-360 Pa above it all the way to x = 0.65 m: the compression
 of the wall rows that the uniform inlet velocity forces, kept by the parallel flow
-(div v = 0).
+(div v = 0).  Started from the exact parabola (one /INIVEL group per lattice row, H/dx =
+10), the window keeps u_c = 1.43-1.51 and the wall row at 0.28-0.31 m/s until the
+transverse noise of the inlet's entrance flow arrives with the core fluid (t = 0.225 s,
+rms w 0.01 -> 0.06 m/s); the wall row then goes to 0.39-0.46 and the final L2 is 0.081.
+An inlet density matched to the inlet pressure (+1,900 Pa) changes nothing (L2 0.080).
 """
 
 from __future__ import annotations
