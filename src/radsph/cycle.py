@@ -39,6 +39,7 @@ from radsph.physics.integration import (
     nodal_acceleration,
     non_finite_rows,
     power_of,
+    state_is_finite,
 )
 from radsph.state import NodeState, ParticleState
 
@@ -326,6 +327,8 @@ class Simulation:
     def _check_finite(self) -> None:
         """Stop on NaN or infinity in any state array of an active particle."""
         s = self.state
+        if state_is_finite(s.active, s.x, s.v, s.a, s.rho, s.h, s.eint, s.sig):
+            return
         for name in ("x", "v", "a", "rho", "h", "eint", "sig"):
             arr = getattr(s, name)
             arr2d = arr.reshape(arr.shape[0], -1)

@@ -59,6 +59,32 @@ def power_of(v, mass, active, g):
 
 
 @njit(parallel=True, cache=True)
+def state_is_finite(active, x, v, a, rho, h, eint, sig):
+    """True when every active row has finite x, v, a, rho, h, eint and sig: one parallel
+    pass without a branch per value (``value * 0`` is 0 for a finite value, NaN for NaN or
+    infinity), for the check of every cycle; ``first_non_finite`` then names the array."""
+    n = active.shape[0]
+    nblk = (n + 1023) // 1024
+    ok = np.ones(max(nblk, 1), np.uint8)
+    for b in prange(nblk):
+        s = 0.0
+        for i in range(b * 1024, min(n, b * 1024 + 1024)):
+            if active[i] != 1:
+                continue
+            t = rho[i] * 0.0 + h[i] * 0.0 + eint[i] * 0.0
+            for k in range(3):
+                t += x[i, k] * 0.0 + v[i, k] * 0.0 + a[i, k] * 0.0
+            for k in range(6):
+                t += sig[i, k] * 0.0
+            s += t
+        ok[b] = 1 if s == 0.0 else 0
+    for b in range(ok.shape[0]):
+        if ok[b] == 0:
+            return False
+    return True
+
+
+@njit(parallel=True, cache=True)
 def first_non_finite(arr2d, active):
     """Row of the first active row of a (N, k) array holding NaN or infinity, or -1.  Blocks
     of rows are searched in parallel; the smallest hit wins, whatever the thread count."""
