@@ -31,7 +31,7 @@ import numpy as np
 from radsph.boundaries.inout import reserve as reserve_ops
 from radsph.boundaries.inout.functions import lookup
 from radsph.boundaries.inout.surfaces import segment_centroids, segment_normals
-from radsph.boundaries.inout.zones import Condition, inlet_zone, set_end_velocity
+from radsph.boundaries.inout.zones import Condition, impose_normal_velocity, inlet_zone
 from radsph.errors import SolverStop
 
 _INJECT_TOL = 1e-9
@@ -151,9 +151,8 @@ class InletCondition(Condition):
         if rows.size == 0:
             return 0.0
         vn = self.vn(t + 0.5 * dt2)
-        n = state.zone_normal[rows]
-        u = state.v[rows] + state.a[rows] * dt12
-        un = np.sum(u * n, axis=1)
-        work = set_end_velocity(state, rows, u + (vn - un)[:, None] * n, dt12)
+        work = float(impose_normal_velocity(state.v, state.a, state.mass, state.zone_normal,
+                                            np.asarray(rows, np.int64), float(vn),
+                                            float(dt12)))
         self.external_work += work
         return work

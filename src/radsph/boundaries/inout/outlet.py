@@ -72,6 +72,22 @@ def _mark_outflow_zone(rows, d, n, dist, flag, first, v, sig, zone, zone_normal,
             veln_old[i, 1] = -(sig[i, 0] + sig[i, 1] + sig[i, 2]) / 3.0
 
 
+@njit(cache=True)
+def _copy_density_terms(rows, near, grad_v, divv, rho, rho_old, dt1):
+    """Zone rows with a nearest particle p take its velocity gradient and div v, and
+    ``rho = rho_old (1 - div v_p DT1)`` (3.6).  Every p is upstream (outside the zone),
+    so no row reads a value written in this loop."""
+    for q in range(rows.shape[0]):
+        i = rows[q]
+        p = near[i]
+        if p < 0:
+            continue
+        for k in range(9):
+            grad_v[i, k] = grad_v[p, k]
+        divv[i] = divv[p]
+        rho[i] = rho_old[i] * (1.0 - divv[p] * dt1)
+
+
 def impose_pressure(state, rows: np.ndarray, p_new: np.ndarray) -> float:
     """Replace the spherical part of the stress of ``rows`` by ``-p_new``; returns the work."""
     if rows.size == 0:
@@ -273,14 +289,9 @@ class OutletCondition(Condition):
     # ------------------------------------------------------------------ after density
     def after_density(self, state, near_of_row: np.ndarray, dt1: float) -> None:
         rows = self.zone_rows(state)
-        p = near_of_row[rows]
-        ok = p >= 0
-        rows, p = rows[ok], p[ok]
-        if rows.size == 0:
-            return
-        state.grad_v[rows] = state.grad_v[p]
-        state.divv[rows] = state.divv[p]
-        state.rho[rows] = state.rho_old[rows] * (1.0 - state.divv[p] * dt1)
+        if rows.size:
+            _copy_density_terms(np.asarray(rows, np.int64), near_of_row, state.grad_v,
+                                state.divv, state.rho, state.rho_old, float(dt1))
 
     # ------------------------------------------------------------------ after material
     def new_pressure(self, state, rows, near, t: float, dt1: float) -> np.ndarray:

@@ -112,6 +112,39 @@ def _end_velocity(v, a, mass, rows, v_end, dt12):
     return work
 
 
+@njit(cache=True)
+def impose_normal_velocity(v, a, mass, zone_normal, rows, vn, dt12):
+    """Normal velocity ``vn`` at the end of the step on ``rows`` (inlet, 3.8): with
+    ``u = v + a DT12`` and the stored normal ``n``, ``v_end = u + (vn - u.n) n``, then
+    ``_end_velocity``'s update and work (summed serially in row order)."""
+    work = 0.0
+    for q in range(rows.shape[0]):
+        i = rows[q]
+        u0 = v[i, 0] + a[i, 0] * dt12
+        u1 = v[i, 1] + a[i, 1] * dt12
+        u2 = v[i, 2] + a[i, 2] * dt12
+        n0 = zone_normal[i, 0]
+        n1 = zone_normal[i, 1]
+        n2 = zone_normal[i, 2]
+        dn = vn - ((u0 * n0 + u1 * n1) + u2 * n2)
+        e0 = u0 + dn * n0
+        e1 = u1 + dn * n1
+        e2 = u2 + dn * n2
+        work += 0.5 * mass[i] * ((e0 * e0 + e1 * e1) + e2 * e2 - ((u0 * u0 + u1 * u1) + u2 * u2))
+        if dt12 > 0.0:
+            a[i, 0] = (e0 - v[i, 0]) / dt12
+            a[i, 1] = (e1 - v[i, 1]) / dt12
+            a[i, 2] = (e2 - v[i, 2]) / dt12
+        else:
+            v[i, 0] = e0
+            v[i, 1] = e1
+            v[i, 2] = e2
+            a[i, 0] = 0.0
+            a[i, 1] = 0.0
+            a[i, 2] = 0.0
+    return work
+
+
 def grown_box(verts: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
     """Box (lo, hi) of ``verts`` grown by ``margin``."""
     return verts.reshape(-1, 3).min(axis=0) - margin, verts.reshape(-1, 3).max(axis=0) + margin
