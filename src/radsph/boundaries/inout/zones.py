@@ -90,25 +90,35 @@ def set_end_velocity(state, rows: np.ndarray, v_end: np.ndarray, dt12: float) ->
                                np.ascontiguousarray(v_end, np.float64), float(dt12)))
 
 
+@njit(cache=True, inline="always")
+def _end_row(v, a, mass, i, e0, e1, e2, dt12):
+    """Row i ends the step at ``(e0, e1, e2)``: its acceleration becomes
+    ``(v_end - v)/DT12`` (or ``v = v_end`` when ``DT12 = 0``); returns the work
+    ``m (|v_end|^2 - |u|^2)/2`` against the predicted ``u = v + a DT12``."""
+    u0 = v[i, 0] + a[i, 0] * dt12
+    u1 = v[i, 1] + a[i, 1] * dt12
+    u2 = v[i, 2] + a[i, 2] * dt12
+    work = 0.5 * mass[i] * ((e0 * e0 + e1 * e1) + e2 * e2 - ((u0 * u0 + u1 * u1) + u2 * u2))
+    if dt12 > 0.0:
+        a[i, 0] = (e0 - v[i, 0]) / dt12
+        a[i, 1] = (e1 - v[i, 1]) / dt12
+        a[i, 2] = (e2 - v[i, 2]) / dt12
+    else:
+        v[i, 0] = e0
+        v[i, 1] = e1
+        v[i, 2] = e2
+        a[i, 0] = 0.0
+        a[i, 1] = 0.0
+        a[i, 2] = 0.0
+    return work
+
+
 @njit(cache=True)
 def _end_velocity(v, a, mass, rows, v_end, dt12):
     """``set_end_velocity`` on the arrays; the work is summed serially in row order."""
     work = 0.0
     for q in range(rows.shape[0]):
-        i = rows[q]
-        e2 = 0.0
-        u2 = 0.0
-        for k in range(3):
-            u = v[i, k] + a[i, k] * dt12
-            e2 += v_end[q, k] * v_end[q, k]
-            u2 += u * u
-        work += 0.5 * mass[i] * (e2 - u2)
-        for k in range(3):
-            if dt12 > 0.0:
-                a[i, k] = (v_end[q, k] - v[i, k]) / dt12
-            else:
-                v[i, k] = v_end[q, k]
-                a[i, k] = 0.0
+        work += _end_row(v, a, mass, rows[q], v_end[q, 0], v_end[q, 1], v_end[q, 2], dt12)
     return work
 
 
@@ -116,7 +126,7 @@ def _end_velocity(v, a, mass, rows, v_end, dt12):
 def impose_normal_velocity(v, a, mass, zone_normal, rows, vn, dt12):
     """Normal velocity ``vn`` at the end of the step on ``rows`` (inlet, 3.8): with
     ``u = v + a DT12`` and the stored normal ``n``, ``v_end = u + (vn - u.n) n``, then
-    ``_end_velocity``'s update and work (summed serially in row order)."""
+    ``_end_row``'s update and work (summed serially in row order)."""
     work = 0.0
     for q in range(rows.shape[0]):
         i = rows[q]
@@ -127,21 +137,7 @@ def impose_normal_velocity(v, a, mass, zone_normal, rows, vn, dt12):
         n1 = zone_normal[i, 1]
         n2 = zone_normal[i, 2]
         dn = vn - ((u0 * n0 + u1 * n1) + u2 * n2)
-        e0 = u0 + dn * n0
-        e1 = u1 + dn * n1
-        e2 = u2 + dn * n2
-        work += 0.5 * mass[i] * ((e0 * e0 + e1 * e1) + e2 * e2 - ((u0 * u0 + u1 * u1) + u2 * u2))
-        if dt12 > 0.0:
-            a[i, 0] = (e0 - v[i, 0]) / dt12
-            a[i, 1] = (e1 - v[i, 1]) / dt12
-            a[i, 2] = (e2 - v[i, 2]) / dt12
-        else:
-            v[i, 0] = e0
-            v[i, 1] = e1
-            v[i, 2] = e2
-            a[i, 0] = 0.0
-            a[i, 1] = 0.0
-            a[i, 2] = 0.0
+        work += _end_row(v, a, mass, i, u0 + dn * n0, u1 + dn * n1, u2 + dn * n2, dt12)
     return work
 
 
