@@ -16,6 +16,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 
 def cpu_model() -> str:
     try:
@@ -98,7 +100,10 @@ def bench_one(path: Path, steps: int, warmup: int) -> dict:
     wall = time.perf_counter() - t1
     n = 0.5 * (n0 + sim.accounting.n_active)
     peak_kb = max(_peak_rss_kb() - rss0, 0)  # kB, Linux
-    return dict(deck=path.name, particles=int(n), steps=steps, wall=wall,
+    nb = sim.state.neighbours
+    rows = np.flatnonzero(sim.state.active == 1)
+    true_nbrs = (nb.nbr_end[rows] - nb.nbr_start[rows]).mean() if rows.size else 0.0
+    return dict(deck=path.name, particles=int(n), steps=steps, wall=wall, neighbours=true_nbrs,
                 psps=n * steps / wall, warmup=t_warm, warmup_steps=warmup,
                 timers=dict(sim.timers),
                 rows=sim.state.n, bytes_per_particle=peak_kb * 1024 / max(sim.state.n, 1),
@@ -108,7 +113,8 @@ def bench_one(path: Path, steps: int, warmup: int) -> dict:
 def report(r: dict, out=sys.stdout) -> None:
     print(f"{r['deck']}: {r['particles']} particles, {r['steps']} steps, "
           f"{r['wall']:.2f} s -> {r['psps']:.3e} particle-steps/s "
-          f"(first {r['warmup_steps']} cycles {r['warmup']:.1f} s)", file=out)
+          f"(first {r['warmup_steps']} cycles {r['warmup']:.1f} s); "
+          f"{r['neighbours']:.1f} true neighbours per particle", file=out)
     total = sum(r["timers"].values())
     for name, sec in sorted(r["timers"].items(), key=lambda kv: -kv[1]):
         print(f"    {name:<12} {sec / r['steps'] * 1e3:9.2f} ms/step  {100 * sec / total:5.1f} %",
@@ -128,6 +134,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--warmup", type=int, default=3)
     p.add_argument("--threads", type=int, default=0)
     p.add_argument("--folder", default=None)
+    p.add_argument("--lattice", choices=["fcc", "cubic"], default="fcc",
+                   help="initial packing (bench/decks.py): fcc, 42 neighbours at the "
+                        "Radioss default h; cubic, 56")
     args = p.parse_args(argv)
 
     import numba
@@ -139,15 +148,16 @@ def main(argv: list[str] | None = None) -> int:
     print(f"CPU: {cpu_model()}; Numba threads: {numba.get_num_threads()}; "
           f"Python {platform.python_version()}, Numba {numba.__version__}")
     folder = Path(args.folder or tempfile.mkdtemp(prefix="radsph_bench_"))
-    small = (decks.channel(2000, folder, steps_hint=3) if args.case == "channel"
-             else decks.dam_break(2000, folder))
+    small = (decks.channel(2000, folder, steps_hint=3, lattice=args.lattice)
+             if args.case == "channel" else decks.dam_break(2000, folder, lattice=args.lattice))
     print(f"JIT warm-up on a 2,000-particle deck (cached kernels loaded, or compiled): "
           f"{warm_jit(small):.1f} s")
     for size in (int(s) for s in args.sizes.split(",")):
         if args.case == "channel":
-            path = decks.channel(size, folder, steps_hint=args.steps + args.warmup)
+            path = decks.channel(size, folder, steps_hint=args.steps + args.warmup,
+                                 lattice=args.lattice)
         else:
-            path = decks.dam_break(size, folder)
+            path = decks.dam_break(size, folder, lattice=args.lattice)
         report(bench_one(path, args.steps, args.warmup))
     return 0
 

@@ -27,14 +27,43 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from radsph.boundaries.inout import reserve as reserve_ops
 from radsph.boundaries.inout.functions import lookup
-from radsph.boundaries.inout.surfaces import segment_centroids, segment_normals
-from radsph.boundaries.inout.zones import Condition, impose_normal_velocity, inlet_zone
+from radsph.boundaries.inout.surfaces import FAR, segment_centroids, segment_normals
+from radsph.boundaries.inout.zones import Condition, impose_normal_velocity
 from radsph.errors import SolverStop
 
 _INJECT_TOL = 1e-9
+
+
+@njit(cache=True)
+def _set_zone_velocity(rows, d, n, vn, dist, flag, v, mass, zone, zone_normal, zone_dist):
+    """Step 1 on the candidate ``rows`` (signed distance ``d``, nearest normal ``n``): the
+    rows of the zone ``0 <= d < Dist`` get ``v = Vn n`` and the zone flag, normal and
+    distance.  Returns, in row order, the work ``m (Vn^2 - |v_old|^2)/2`` of each zone row
+    (summed by the caller)."""
+    k = 0
+    for q in range(rows.shape[0]):
+        if 0.0 <= d[q] < dist and d[q] < FAR:
+            k += 1
+    work = np.empty(k)
+    k = 0
+    for q in range(rows.shape[0]):
+        dq = d[q]
+        if not (0.0 <= dq < dist and dq < FAR):
+            continue
+        i = rows[q]
+        v2 = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1] + v[i, 2] * v[i, 2]
+        work[k] = 0.5 * mass[i] * (vn * vn - v2)
+        k += 1
+        for a in range(3):
+            v[i, a] = vn * n[q, a]
+            zone_normal[i, a] = n[q, a]
+        zone[i] = flag
+        zone_dist[i] = dq
+    return work
 
 
 class InletCondition(Condition):
@@ -80,17 +109,11 @@ class InletCondition(Condition):
 
         # 1. zone particles: whole velocity set to Vn n
         rows, d, n = self.distances(state, verts, self.Dist)
-        inz = inlet_zone(d, self.Dist)
-        zr = rows[inz]
-        if zr.size:
-            zn = n[inz]
-            vnew = vn * zn
-            m = state.mass[zr]
-            work += float(np.sum(0.5 * m * (vn * vn - np.sum(state.v[zr] ** 2, axis=1))))
-            state.v[zr] = vnew
-            state.zone[zr] = self.zone_flag
-            state.zone_normal[zr] = zn
-            state.zone_dist[zr] = d[inz]
+        row_work = _set_zone_velocity(rows, d, n, float(vn), self.Dist, self.zone_flag,
+                                      state.v, state.mass, state.zone, state.zone_normal,
+                                      state.zone_dist)
+        if row_work.size:
+            work += float(np.sum(row_work))
 
         # 2. mass flux accumulated per segment
         self.accumulated += rho_in * self.areas * abs(vn) * dt1

@@ -625,7 +625,10 @@ def _distance_by_grid(px, py, pz, verts, is_tri, seg_lo, seg_hi, bx, by, bz, nc,
             g0 = g
     if not g0 < np.inf:
         return 0.0, 0.0, 0.0, 0.0, False
-    k = _grid_collect(px, py, pz, g0, bx, by, bz, nc, start, segs, seg_lo, seg_hi, mark,
+    # collected within the first gap grown like the final test, so that the final search
+    # can mostly reuse the list: a superset of the boxes within g0 has the same nearest box
+    r1 = g0 * (1.0 + 2.1e-3)
+    k = _grid_collect(px, py, pz, r1, bx, by, bz, nc, start, segs, seg_lo, seg_hi, mark,
                       stamp, cand)
     first = -1
     gmin = np.inf
@@ -643,8 +646,9 @@ def _distance_by_grid(px, py, pz, verts, is_tri, seg_lo, seg_hi, bx, by, bz, nc,
     r2 = ab * ab * (1.0 + 2.1e-3)
     if not r2 < np.inf:
         return 0.0, 0.0, 0.0, 0.0, False
-    k = _grid_collect(px, py, pz, r2, bx, by, bz, nc, start, segs, seg_lo, seg_hi, mark,
-                      stamp + 1, cand)
+    if r2 > r1:   # else every box within r2 is in the list already (ascending too)
+        k = _grid_collect(px, py, pz, r2, bx, by, bz, nc, start, segs, seg_lo, seg_hi, mark,
+                          stamp + 1, cand)
     for q in range(k):
         j = cand[q]
         if j == first:
