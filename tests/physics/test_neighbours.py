@@ -164,3 +164,96 @@ def test_ghost_box_pruning_keeps_every_ghost_candidate(monkeypatch):
     assert np.array_equal(lists[0][0], lists[1][0])
     assert np.array_equal(lists[0][1], lists[1][1])
     assert lists[0][1].max() >= x.shape[0]   # ghost candidates are present
+
+
+def _brute_true_pairs(st, be):
+    """Every (i, j) closer than h_i + h_j, j a real row or a mirror image of any active
+    row across the tank's images (extended index of that ghost, or -1 when the re-sort
+    did not make it)."""
+    act = np.flatnonzero(st.active == 1)
+    im, g = be.images, st.ghosts
+    ghost_index = {(int(m), int(o)): st.n + q for q, (o, m) in enumerate(zip(g.owner, g.plane,
+                                                                         strict=True))}
+    pairs = {}
+    for i in act:
+        d = np.linalg.norm(st.x[act] - st.x[i], axis=1)
+        js = act[(d < st.h[i] + st.h[act]) & (act != i)]
+        found = set(js.tolist())
+        for m in range(im.n):
+            gx = st.x[act] @ im.A[m].T + im.b[m]
+            dg = np.linalg.norm(gx - st.x[i], axis=1)
+            for o in act[dg < st.h[i] + st.h[act]]:
+                found.add(ghost_index.get((m, int(o)), -1))
+        pairs[i] = found
+    return pairs
+
+
+def test_resort_criterion_keeps_every_true_neighbour_with_walls():
+    """A sheared flow that runs into the walls of a tank: after every cycle's test (and
+    the re-sort it asks for) the true lists hold every pair within the support, real and
+    mirrored, as brute force finds them.  The spread of the real displacements alone
+    (MAJORD) never asks for a re-sort here: the particles close on their ghosts."""
+    from radsph.physics.ghosts import SymmetryPlanes
+
+    rng = np.random.default_rng(11)
+    x = rng.uniform(0.05, 0.95, (700, 3)) * [1.0, 0.5, 0.6]
+    planes = SymmetryPlanes(origin=[[0, 0, 0], [1, 0, 0], [0, 0, 0], [0, 0.5, 0], [0, 0, 0]],
+                            normal=[[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]],
+                            tied=[False, True, False, False, False], ilev=[1] * 5)
+    st = make_state(x, rng.uniform(0.05, 0.07, x.shape[0]))
+    be = CpuBackend(st, {"Alpha_sort": 0.25, "Lneigh": 10_000, "Nneigh": 10_000}, planes)
+    be.resort(st)
+    resorts, spread_resorts = 0, 0
+    for step in range(50):
+        act = st.active == 1
+        xa = st.x[act]
+        # shear along x growing with z, a drift towards the floor and the x = 1 wall
+        st.x[act] += np.column_stack([0.004 * xa[:, 2] / 0.6 + 0.002,
+                                      0.0005 * np.sin(7.0 * xa[:, 0]),
+                                      -0.0015 * np.ones(xa.shape[0])])
+        st.h[act] *= 1.0 + 0.001 * rng.uniform(-1, 1, int(act.sum()))
+        disp = st.x[act] - st.x_sort[act]
+        majord = 0.5 * np.linalg.norm(disp.max(axis=0) - disp.min(axis=0))
+        spread_resorts += bool(np.any(np.sqrt(1.25) * st.h_sort[act] - majord <= st.h[act]))
+        if be.need_resort(st):
+            be.resort(st)
+            resorts += 1
+        else:
+            be.update_ghosts(st)
+        be.classify(st)
+        if step % 10 == 9:
+            nb = st.neighbours
+            for i, want in _brute_true_pairs(st, be).items():
+                assert -1 not in want, f"step {step}: row {i} lacks a ghost"
+                got = set(nb.nbr[nb.nbr_start[i]:nb.nbr_end[i]].tolist())
+                assert got == want, f"step {step}: row {i}"
+    assert st.x[:, 2].min() < 0.01 and resorts > 0      # the flow did reach the floor
+    assert spread_resorts == 0
+
+
+def test_neighbourhood_test_resorts_less_than_the_global_spread():
+    """A shear layer (velocity rising with z over a long box, no walls): the true lists
+    stay complete, and testing each particle against the spread of its own
+    neighbourhood re-sorts less often than the spread of all displacements would."""
+    rng = np.random.default_rng(4)
+    x = rng.uniform(0.0, 1.0, (900, 3)) * [0.3, 0.3, 1.5]
+    st = make_state(x, np.full(x.shape[0], 0.06))
+    be = CpuBackend(st, {"Alpha_sort": 0.25, "Lneigh": 10_000, "Nneigh": 10_000}, None)
+    be.resort(st)
+    cand, _ = _brute(st, 0.25)
+    resorts, spread_resorts = 0, 0
+    for step in range(40):
+        st.x[:, 0] += 0.002 * st.x[:, 2]
+        disp = st.x - st.x_sort
+        majord = 0.5 * np.linalg.norm(disp.max(axis=0) - disp.min(axis=0))
+        spread_resorts += bool(np.any(np.sqrt(1.25) * st.h_sort - majord <= st.h))
+        if be.need_resort(st):
+            be.resort(st)
+            resorts += 1
+        be.classify(st)
+        if step % 8 == 7:
+            _, true = _brute(st, 0.25)
+            nb = st.neighbours
+            for i in range(st.n):
+                assert np.array_equal(nb.nbr[nb.nbr_start[i]:nb.nbr_end[i]], true[i])
+    assert 0 < resorts < spread_resorts / 2

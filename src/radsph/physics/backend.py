@@ -43,6 +43,7 @@ from .neighbours import (
     cell_grid,
     cell_permutation,
     classify_pass,
+    image_bits,
     need_resort_kernel,
 )
 from .smoothing import smoothing_kernel
@@ -196,6 +197,7 @@ class CpuBackend:
         self._morris_on = False
         self._gxmid = np.zeros((0, 3))
         self._sorted = np.zeros(0, np.uint8)
+        self._own_images = np.zeros((0, 1), np.uint64)   # image_bits of the last re-sort
         self._cand_max = 0
         self._grstab = np.zeros((0, 6))
         self._records = np.zeros(0)
@@ -325,9 +327,16 @@ class CpuBackend:
         self.rebound(state)
         if self._sorted.shape[0] != state.n or state.neighbours.cand_start.shape[0] != state.n + 1:
             return True
+        g, im, pl = state.ghosts, self.images, self.planes
+        if self._own_images.shape[0] != state.n:
+            return True
         return bool(need_resort_kernel(state.x, state.x_sort, state.h, state.h_sort,
                                        state.active, self._sorted,
-                                       np.sqrt(1.0 + self.alpha_sort)))
+                                       np.sqrt(1.0 + self.alpha_sort),
+                                       np.asarray(g.owner, np.int64),
+                                       np.asarray(g.plane, np.int64), im.A, im.b,
+                                       im.members, self._image_used, pl.origin, pl.normal,
+                                       self._own_images))
 
     def resort(self, state: ParticleState) -> np.ndarray:
         """Cell-order permutation of rows, ghosts and candidate lists; returns the perm.
@@ -344,6 +353,9 @@ class CpuBackend:
                                                         self.planes, self.alpha_sort,
                                                         self.images)
         ng = owner.shape[0]
+        self._own_images = image_bits(state.n, owner, plane, self.images.n)
+        self._image_used = np.zeros(max(self.images.n, 1), np.uint8)
+        self._image_used[plane] = 1
         state.ghosts = GhostSet(owner=owner, plane=plane, x=np.zeros((ng, 3)),
                                 v=np.zeros((ng, 3)), sig=np.zeros((ng, 6)),
                                 dalpha=np.zeros((ng, 3)),

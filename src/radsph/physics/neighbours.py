@@ -397,48 +397,292 @@ def classify_pass(cand_start, cand, nbr_end, x, h, active, gx, gowner, lneigh, n
                 hred[i] = h[i] * rat[lneigh - 1]
 
 
-@njit(parallel=True, cache=True)
-def need_resort_kernel(x, x_sort, h, h_sort, active, sorted_flag, fac):
-    """Re-sort test (sec. 2.4).  Blocks of rows in parallel: min and max are exact, so the
-    answer does not depend on the thread count.
+# ------------------------------------------------------------------------ re-sort criterion
+#
+# The candidates of a re-sort stay valid while no pair can have come within its support
+# without having been a candidate: ``|dx_i - dx_j| < sqrt(1 + alpha) (h_i^s + h_j^s) -
+# (h_i + h_j)`` for every pair now closer than ``h_i + h_j`` (``dx`` the displacement since
+# the re-sort, ``h^s`` the h of then).  Radioss bounds ``|dx_i - dx_j|`` by the spread of
+# all displacements (``MAJORD``, half the diagonal of their box) and refines it by voxels
+# (sec. 2.4, step 4).  Here every particle is tested against the spread of its own
+# neighbourhood: voxels of side at least ``2 h_max`` (so that a particle's neighbours lie in
+# its voxel and the 26 around it), the displacement box of each voxel, and for voxel ``V``
+# ``M_V`` = half the diagonal of the union of the boxes of ``V`` and its neighbours.  A pair
+# (i in A, j in B) has both displacements in that union for A and for B, so
+# ``|dx_i - dx_j| <= min(2 M_A, 2 M_B) <= M_A + M_B``, and the test per particle
+# ``sqrt(1 + alpha) h_i^s - M_V(i) > h_i`` keeps every pair valid.  Ghosts take part with
+# their own displacement ``A dx_o`` (the image of the owner's) in the voxel of their
+# current position, and their owner is tested against that voxel too: a particle running
+# towards a wall closes on its ghosts twice as fast as a uniform flow shows.  A particle
+# that has come within ``h_i + h_max`` of every plane of an image it has no ghost for
+# (the ghosts are chosen at the re-sort) also asks for a re-sort.  The voxels are only
+# built when the spread of all displacements (Radioss' MAJORD, ghosts included) fails the
+# test, so a flow with no relative motion costs one parallel pass.  Every step is a min, a
+# max or a flag: the answer does not depend on the thread count.
 
+VOXELS_MAX = 1 << 17   # the voxel side grows beyond 2 h_max rather than exceed this count
+RESORT_BLOCK = 4096    # rows per parallel task
+
+
+@njit(cache=True, inline="always")
+def _voxel_of(p0, p1, p2, lo, size, dims):
+    i0 = min(max(int((p0 - lo[0]) / size), 0), dims[0] - 1)
+    i1 = min(max(int((p1 - lo[1]) / size), 0), dims[1] - 1)
+    i2 = min(max(int((p2 - lo[2]) / size), 0), dims[2] - 1)
+    return (i0 * dims[1] + i1) * dims[2] + i2
+
+
+@njit(cache=True, inline="always")
+def _ghost_point(A, b, m, x, o):
+    """``A_m x_o + b_m``."""
+    return (A[m, 0, 0] * x[o, 0] + A[m, 0, 1] * x[o, 1] + A[m, 0, 2] * x[o, 2] + b[m, 0],
+            A[m, 1, 0] * x[o, 0] + A[m, 1, 1] * x[o, 1] + A[m, 1, 2] * x[o, 2] + b[m, 1],
+            A[m, 2, 0] * x[o, 0] + A[m, 2, 1] * x[o, 1] + A[m, 2, 2] * x[o, 2] + b[m, 2])
+
+
+@njit(cache=True, inline="always")
+def _ghost_shift(A, m, x, x_sort, o):
+    """``A_m (x_o - x_o^s)``, the ghost's displacement since the re-sort."""
+    d0 = x[o, 0] - x_sort[o, 0]
+    d1 = x[o, 1] - x_sort[o, 1]
+    d2 = x[o, 2] - x_sort[o, 2]
+    return (A[m, 0, 0] * d0 + A[m, 0, 1] * d1 + A[m, 0, 2] * d2,
+            A[m, 1, 0] * d0 + A[m, 1, 1] * d1 + A[m, 1, 2] * d2,
+            A[m, 2, 0] * d0 + A[m, 2, 1] * d1 + A[m, 2, 2] * d2)
+
+
+@njit(cache=True, inline="always")
+def _widen(box, v, d0, d1, d2):
+    box[v, 0] = min(box[v, 0], d0)
+    box[v, 1] = min(box[v, 1], d1)
+    box[v, 2] = min(box[v, 2], d2)
+    box[v, 3] = max(box[v, 3], d0)
+    box[v, 4] = max(box[v, 4], d1)
+    box[v, 5] = max(box[v, 5], d2)
+
+
+@njit(parallel=True, cache=True)
+def need_resort_kernel(x, x_sort, h, h_sort, active, sorted_flag, fac, g_owner, g_image, A, b,
+                       members, image_used, p_origin, p_normal, own_images):
+    """Re-sort test (comment above; sec. 2.4): a new row, an image missing, or the spread
+    of the displacements (Radioss' MAJORD; the ghosts' through the box of their images),
+    and where that asks for a re-sort, the voxel test (``_voxel_test``) decides.
     ``sorted_flag[i]`` is 1 for rows active at the last sort; it is cleared here for rows
-    found inactive, so a row deactivated then reused forces a re-sort."""
+    found inactive, so a row deactivated then reused forces a re-sort.  ``g_owner`` /
+    ``g_image`` are the ghosts of the last sort, ``A``, ``b``, ``members`` the images
+    (ghosts.Images), ``image_used[m]`` 1 when image m has ghosts, ``own_images[i, m // 64]``
+    bit ``m % 64`` set when row i has a ghost of image m (``image_bits``)."""
     n = x.shape[0]
-    nblk = max((n + 4095) // 4096, 1)
-    lo = np.full((nblk, 3), 1e300)
-    hi = np.full((nblk, 3), -1e300)
+    nblk = max((n + RESORT_BLOCK - 1) // RESORT_BLOCK, 1)
+    lo = np.full((nblk, 3), np.inf)
+    hi = np.full((nblk, 3), -np.inf)
+    dbox = np.empty((nblk, 6))
+    hmx = np.zeros(nblk)
+    hsmx = np.zeros(nblk)
+    slack = np.full(nblk, np.inf)
     new_row = np.zeros(nblk, np.uint8)
-    any_act = np.zeros(nblk, np.uint8)
-    for b in prange(nblk):
-        for i in range(b * 4096, min(n, b * 4096 + 4096)):
+    for blk in prange(nblk):
+        for a in range(3):
+            dbox[blk, a] = np.inf
+            dbox[blk, 3 + a] = -np.inf
+        for i in range(blk * RESORT_BLOCK, min(n, (blk + 1) * RESORT_BLOCK)):
             if active[i] != 1:
                 sorted_flag[i] = 0   # deactivated: its lists are stale if it comes back
                 continue
             if sorted_flag[i] != 1:
-                new_row[b] = 1
-            any_act[b] = 1
+                new_row[blk] = 1
+            hmx[blk] = max(hmx[blk], h[i])
+            hsmx[blk] = max(hsmx[blk], h_sort[i])
+            slack[blk] = min(slack[blk], fac * h_sort[i] - h[i])
             for a in range(3):
-                d = x[i, a] - x_sort[i, a]
-                lo[b, a] = min(lo[b, a], d)
-                hi[b, a] = max(hi[b, a], d)
+                lo[blk, a] = min(lo[blk, a], x[i, a])
+                hi[blk, a] = max(hi[blk, a], x[i, a])
+            _widen(dbox, blk, x[i, 0] - x_sort[i, 0], x[i, 1] - x_sort[i, 1],
+                   x[i, 2] - x_sort[i, 2])
     if new_row.any():
         return True
-    if not any_act.any():
-        return False
-    span = np.zeros(3)
+    hmax = hmx.max()
+    if not hmax > 0.0:
+        return False   # no active particle
+    dlo = np.empty(3)
+    dhi = np.empty(3)
     for a in range(3):
-        span[a] = hi[:, a].max() - lo[:, a].min()
-    majord = 0.5 * np.sqrt(span[0] ** 2 + span[1] ** 2 + span[2] ** 2)
+        dlo[a] = dbox[:, a].min()
+        dhi[a] = dbox[:, 3 + a].max()
+    # the ghosts' displacements A_m dx lie in the boxes of the images of (dlo, dhi)
+    ulo = dlo.copy()
+    uhi = dhi.copy()
+    for m in range(members.shape[0]):
+        if image_used[m] == 0:
+            continue
+        for a in range(3):
+            s_lo = 0.0
+            s_hi = 0.0
+            for c in range(3):
+                s_lo += min(A[m, a, c] * dlo[c], A[m, a, c] * dhi[c])
+                s_hi += max(A[m, a, c] * dlo[c], A[m, a, c] * dhi[c])
+            ulo[a] = min(ulo[a], s_lo)
+            uhi[a] = max(uhi[a], s_hi)
+    e2 = 0.0
+    for a in range(3):
+        e2 += (uhi[a] - ulo[a]) ** 2
+    majord = 0.5 * np.sqrt(e2)
+    # a particle without the ghost of a plane had d > sqrt(1 + alpha) (h^s + h_max^s) at
+    # the re-sort and needs it below h + h_max: no particle can have come that close
+    # when no displacement reaches the smallest such slack towards any plane
+    margin = slack.min() + fac * hsmx.max() - hmax
+    kp = p_origin.shape[0]
+    test_images = False
+    for k in range(kp):
+        towards = 0.0
+        for a in range(3):
+            towards -= min(p_normal[k, a] * dlo[a], p_normal[k, a] * dhi[a])
+        if towards >= margin:
+            test_images = True
     hit = np.zeros(nblk, np.uint8)
-    for b in prange(nblk):
-        for i in range(b * 4096, min(n, b * 4096 + 4096)):
-            if active[i] == 1 and fac * h_sort[i] - majord <= h[i]:
-                hit[b] = 1
-                break
-    return hit.any()
-    majord = 0.5 * np.sqrt((hi[0] - lo[0]) ** 2 + (hi[1] - lo[1]) ** 2 + (hi[2] - lo[2]) ** 2)
+    missing = np.zeros(nblk, np.uint8)
+    nimg = members.shape[0]
+    for blk in prange(nblk):
+        near = np.zeros(max(kp, 1), np.uint8)
+        for i in range(blk * RESORT_BLOCK, min(n, (blk + 1) * RESORT_BLOCK)):
+            if active[i] != 1:
+                continue
+            if fac * h_sort[i] - majord <= h[i]:
+                hit[blk] = 1
+            if not test_images:
+                continue
+            # an image it has no ghost for, now within reach of all its planes
+            any_near = False
+            for k in range(kp):
+                d = ((x[i, 0] - p_origin[k, 0]) * p_normal[k, 0]
+                     + (x[i, 1] - p_origin[k, 1]) * p_normal[k, 1]
+                     + (x[i, 2] - p_origin[k, 2]) * p_normal[k, 2])
+                near[k] = d < h[i] + hmax
+                if near[k]:
+                    any_near = True
+            if not any_near:
+                continue
+            for m in range(nimg):
+                if (own_images[i, m // 64] >> np.uint64(m % 64)) & np.uint64(1):
+                    continue
+                need = True
+                for slot in range(3):
+                    k = members[m, slot]
+                    if k >= 0 and near[k] == 0:
+                        need = False
+                if need:
+                    missing[blk] = 1
+    if missing.any():
+        return True
+    if not hit.any():
+        return False
+    return _voxel_test(x, x_sort, h, h_sort, active, fac, g_owner, g_image, A, b, hmax,
+                       lo, hi)
+
+
+@njit(parallel=True, cache=True)
+def _voxel_test(x, x_sort, h, h_sort, active, fac, g_owner, g_image, A, b, hmax, lo, hi):
+    """The per-voxel test of the comment above (``lo``, ``hi``: per-block boxes of the
+    active positions): True when some particle or ghost owner fails it."""
+    n = x.shape[0]
+    ng = g_owner.shape[0]
+    glo = np.empty(3)
+    ghi = np.empty(3)
+    for a in range(3):
+        glo[a] = lo[:, a].min()
+        ghi[a] = hi[:, a].max()
+    for g in range(ng):   # the grid holds the ghosts too
+        o = g_owner[g]
+        if active[o] != 1:
+            continue
+        p0, p1, p2 = _ghost_point(A, b, g_image[g], x, o)
+        glo[0] = min(glo[0], p0)
+        glo[1] = min(glo[1], p1)
+        glo[2] = min(glo[2], p2)
+        ghi[0] = max(ghi[0], p0)
+        ghi[1] = max(ghi[1], p1)
+        ghi[2] = max(ghi[2], p2)
+    size = 2.0 * hmax * (1.0 + 1e-9)
+    dims = np.ones(3, np.int64)
+    while True:
+        for a in range(3):
+            dims[a] = int((ghi[a] - glo[a]) / size) + 1
+        if dims[0] * dims[1] * dims[2] <= VOXELS_MAX:
+            break
+        size *= 1.26
+    nvox = dims[0] * dims[1] * dims[2]
+    box = np.empty((nvox, 6))
+    for v in prange(nvox):
+        for a in range(3):
+            box[v, a] = np.inf
+            box[v, 3 + a] = -np.inf
+    # (serial: one writer per voxel; min and max in any order give the same box)
     for i in range(n):
-        if active[i] == 1 and fac * h_sort[i] - majord <= h[i]:
-            return True
-    return False
+        if active[i] == 1:
+            v = _voxel_of(x[i, 0], x[i, 1], x[i, 2], glo, size, dims)
+            _widen(box, v, x[i, 0] - x_sort[i, 0], x[i, 1] - x_sort[i, 1],
+                   x[i, 2] - x_sort[i, 2])
+    for g in range(ng):
+        o = g_owner[g]
+        m = g_image[g]
+        if active[o] != 1:
+            continue
+        p0, p1, p2 = _ghost_point(A, b, m, x, o)
+        d0, d1, d2 = _ghost_shift(A, m, x, x_sort, o)
+        _widen(box, _voxel_of(p0, p1, p2, glo, size, dims), d0, d1, d2)
+    # M_V: half the diagonal of the union of the 27 boxes around V
+    reach = np.zeros(nvox)
+    for v in prange(nvox):
+        if not box[v, 0] <= box[v, 3]:
+            continue   # empty voxel: nobody is tested against it
+        i0 = v // (dims[1] * dims[2])
+        i1 = (v // dims[2]) % dims[1]
+        i2 = v % dims[2]
+        u = np.empty(6)
+        for a in range(3):
+            u[a] = np.inf
+            u[3 + a] = -np.inf
+        for j0 in range(max(i0 - 1, 0), min(i0 + 2, dims[0])):
+            for j1 in range(max(i1 - 1, 0), min(i1 + 2, dims[1])):
+                for j2 in range(max(i2 - 1, 0), min(i2 + 2, dims[2])):
+                    w = (j0 * dims[1] + j1) * dims[2] + j2
+                    for a in range(3):
+                        u[a] = min(u[a], box[w, a])
+                        u[3 + a] = max(u[3 + a], box[w, 3 + a])
+        e0 = u[3] - u[0]
+        e1 = u[4] - u[1]
+        e2 = u[5] - u[2]
+        reach[v] = 0.5 * np.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+    nblk = max((n + RESORT_BLOCK - 1) // RESORT_BLOCK, 1)
+    hit = np.zeros(nblk, np.uint8)
+    for blk in prange(nblk):
+        for i in range(blk * RESORT_BLOCK, min(n, (blk + 1) * RESORT_BLOCK)):
+            if active[i] != 1:
+                continue
+            v = _voxel_of(x[i, 0], x[i, 1], x[i, 2], glo, size, dims)
+            if fac * h_sort[i] - reach[v] <= h[i]:
+                hit[blk] = 1
+                break
+    if hit.any():
+        return True
+    gblk = max((ng + RESORT_BLOCK - 1) // RESORT_BLOCK, 1)
+    ghit = np.zeros(gblk, np.uint8)
+    for blk in prange(gblk):
+        for g in range(blk * RESORT_BLOCK, min(ng, (blk + 1) * RESORT_BLOCK)):
+            o = g_owner[g]
+            if active[o] != 1:
+                continue
+            p0, p1, p2 = _ghost_point(A, b, g_image[g], x, o)
+            if fac * h_sort[o] - reach[_voxel_of(p0, p1, p2, glo, size, dims)] <= h[o]:
+                ghit[blk] = 1
+                break
+    return ghit.any()
+
+
+def image_bits(n: int, owner: np.ndarray, image: np.ndarray, n_images: int) -> np.ndarray:
+    """``bits[i, m // 64]`` bit ``m % 64`` set when row i owns a ghost of image m."""
+    bits = np.zeros((n, max((n_images + 63) // 64, 1)), np.uint64)
+    if owner.size:
+        np.bitwise_or.at(bits, (owner, image // 64),
+                         np.left_shift(np.uint64(1), (image % 64).astype(np.uint64)))
+    return bits
