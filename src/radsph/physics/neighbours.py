@@ -68,8 +68,15 @@ def _cell_coords(key, dims):
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
+    """Candidates of each active row among the 27 cells around it.  Branch-free: every row
+    of the cells adds its test, and the row itself (distance 0, always within) is taken
+    off at the end, so the compiler vectorises the loop over a cell's rows."""
     for i in prange(n_act):
         ix, iy, iz = _cell_coords(keys[i], dims)
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
+        hi = h[i]
         c = 0
         for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
             for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
@@ -77,51 +84,53 @@ def _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
                 c0 = cell_start[k0 + max(ix - 1, 0)]
                 c1 = cell_start[k0 + min(ix + 1, dims[0] - 1) + 1]
                 for j in range(c0, c1):
-                    if j == i:
-                        continue
-                    d2 = ((x[i, 0] - x[j, 0]) ** 2 + (x[i, 1] - x[j, 1]) ** 2
-                          + (x[i, 2] - x[j, 2]) ** 2)
-                    s = h[i] + h[j]
-                    if d2 <= fac2 * s * s:
-                        c += 1
-        count[i] = c
+                    d2 = (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2
+                    s = hi + h[j]
+                    c += d2 <= fac2 * s * s
+        count[i] = c - 1
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, out):
-    for i in prange(n_act):
-        ix, iy, iz = _cell_coords(keys[i], dims)
-        capped = full[i] > nneigh
-        m = full[i] if capped else 0
-        buf = np.empty(m, np.int64)
-        rat = np.empty(m)
-        p = start[i]
-        c = 0
-        for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
-            for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
-                k0 = (cz * dims[1] + cy) * dims[0]
-                c0 = cell_start[k0 + max(ix - 1, 0)]
-                c1 = cell_start[k0 + min(ix + 1, dims[0] - 1) + 1]
-                for j in range(c0, c1):
-                    if j == i:
-                        continue
-                    d2 = ((x[i, 0] - x[j, 0]) ** 2 + (x[i, 1] - x[j, 1]) ** 2
-                          + (x[i, 2] - x[j, 2]) ** 2)
-                    s = h[i] + h[j]
-                    if d2 <= fac2 * s * s:
-                        if capped:
-                            buf[c] = j
-                            rat[c] = d2 / (s * s)
-                        else:
-                            out[p + c] = j
-                        c += 1
-        if capped:
-            keep = np.sort(buf[np.argsort(rat, kind="mergesort")[:nneigh]])
-            for q in range(nneigh):
-                out[p + q] = keep[q]
+def _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, out, scan_max):
+    """Candidates of each active row (ascending: cells in order, rows of a cell in order)
+    at ``out[start[i]:]``; more than ``nneigh`` of them: the ``nneigh`` nearest by
+    ``d^2/(h_i + h_j)^2``, ascending.  Rows are scanned into a block buffer of
+    ``scan_max`` entries (27 times the fullest cell) with a branch-free compaction."""
+    for blk in prange((n_act + 63) // 64):
+        scan = np.empty(max(scan_max, 1), np.int32)
+        for i in range(blk * 64, min(n_act, (blk + 1) * 64)):
+            ix, iy, iz = _cell_coords(keys[i], dims)
+            xi0 = x[i, 0]
+            xi1 = x[i, 1]
+            xi2 = x[i, 2]
+            hi = h[i]
+            c = 0
+            for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
+                for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
+                    k0 = (cz * dims[1] + cy) * dims[0]
+                    c0 = cell_start[k0 + max(ix - 1, 0)]
+                    c1 = cell_start[k0 + min(ix + 1, dims[0] - 1) + 1]
+                    for j in range(c0, c1):
+                        d2 = (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2
+                        s = hi + h[j]
+                        scan[c] = j
+                        c += (d2 <= fac2 * s * s) and j != i
+            p = start[i]
+            if full[i] > nneigh:
+                rat = np.empty(c)
+                for q in range(c):
+                    j = scan[q]
+                    d2 = (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2
+                    s = hi + h[j]
+                    rat[q] = d2 / (s * s)
+                keep = np.sort(scan[:c][np.argsort(rat, kind="mergesort")[:nneigh]])
+                for q in range(nneigh):
+                    out[p + q] = keep[q]
+            else:
+                for q in range(c):
+                    out[p + q] = scan[q]
 
 
-@njit(cache=True)
 def _prefix(count, start):
     start[0] = 0
     for i in range(count.shape[0]):
@@ -222,7 +231,8 @@ def build_candidates(x, h, active, alpha, nneigh, ghost_of, gx, gowner, grid=Non
     rstart = np.zeros(n + 1, np.int64)
     _prefix(np.minimum(full, nneigh), rstart)
     rcand = np.zeros(int(rstart[-1]), np.int32)
-    _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, rstart, rcand)
+    _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, rstart, rcand,
+               27 * int(np.diff(cell_start).max(initial=0)))
     if gowner.shape[0] == 0:
         return rstart, rcand
     # (the count arrays are reused in place: this is the peak of a re-sort)
