@@ -257,3 +257,14 @@ def test_neighbourhood_test_resorts_less_than_the_global_spread():
             for i in range(st.n):
                 assert np.array_equal(nb.nbr[nb.nbr_start[i]:nb.nbr_end[i]], true[i])
     assert 0 < resorts < spread_resorts / 2
+
+
+def test_resort_test_survives_a_nan_position():
+    """A blown-up particle (NaN position) must not crash the test: the cycle's finite
+    check is the one that stops the run, with its message."""
+    st = _random_state(n=300, n_reserve=0)
+    be = CpuBackend(st, None, None)
+    be.resort(st)
+    st.x[:, 0] += 0.3 * st.x[:, 2]          # enough shear for the voxel test
+    st.x[5] = np.nan
+    assert be.need_resort(st) in (True, False)

@@ -612,6 +612,9 @@ def _voxel_test(x, x_sort, h, h_sort, active, fac, g_owner, g_image, A, b, hmax,
         ghi[0] = max(ghi[0], p0)
         ghi[1] = max(ghi[1], p1)
         ghi[2] = max(ghi[2], p2)
+    for a in range(3):
+        if not (np.isfinite(glo[a]) and np.isfinite(ghi[a])):
+            return False   # NaN or infinite positions: the cycle's finite check stops the run
     size = 2.0 * hmax * (1.0 + 1e-9)
     dims = np.ones(3, np.int64)
     while True:
