@@ -218,15 +218,18 @@ class ParticleState:
         arrays["alpha"][:] = 1.0
         return cls(**arrays, **tables)
 
-    def permute(self, perm: np.ndarray) -> None:
-        """Reorder every per-particle array by ``perm`` (new row k = old row perm[k]).
+    def permute(self, perm: np.ndarray, take=None) -> None:
+        """Reorder every per-particle array by ``perm`` (new row k = old row perm[k]);
+        ``take(arr, perm)`` gathers one array (default ``arr[perm]``; the backend passes
+        its parallel one).
 
         Index arrays that refer to rows (the reserve stacks) are remapped too.
         """
+        take = take or (lambda arr, p: np.ascontiguousarray(arr[p]))
         for name, _, _ in PARTICLE_ARRAYS:
             arr = getattr(self, name)
             if arr.shape[0] == perm.shape[0]:   # (B may be one shared zero row)
-                setattr(self, name, np.ascontiguousarray(arr[perm]))
+                setattr(self, name, take(arr, perm))
         inverse = np.empty_like(perm)
         inverse[perm] = np.arange(perm.shape[0], dtype=perm.dtype)
         if self.reserve is not None:

@@ -45,6 +45,7 @@ from .neighbours import (
     classify_pass,
     image_bits,
     need_resort_kernel,
+    take_rows,
 )
 from .smoothing import smoothing_kernel
 from .smoothing_length import h_update_kernel
@@ -347,7 +348,7 @@ class CpuBackend:
         self.rebound(state)
         size, lo, dims, keys = cell_grid(state.x, state.h, state.active, self.alpha_sort)
         perm = cell_permutation(keys)
-        state.permute(perm)
+        state.permute(perm, take_rows)
         keys = keys[perm]
         owner, plane, ghost_of = gh.select_ghost_owners(state.x, state.h, state.active,
                                                         self.planes, self.alpha_sort,

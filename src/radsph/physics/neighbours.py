@@ -59,6 +59,30 @@ def cell_permutation(keys):
     return np.concatenate([order, rest]).astype(np.int64)
 
 
+@njit(parallel=True, cache=True)
+def _take_1d(a, perm, out):
+    for k in prange(perm.shape[0]):
+        out[k] = a[perm[k]]
+
+
+@njit(parallel=True, cache=True)
+def _take_2d(a, perm, out):
+    for k in prange(perm.shape[0]):
+        for c in range(a.shape[1]):
+            out[k, c] = a[perm[k], c]
+
+
+def take_rows(a: np.ndarray, perm: np.ndarray) -> np.ndarray:
+    """``a[perm]`` (a new C-contiguous array), gathered in parallel for 1-D and 2-D arrays
+    (the re-sort permutes some twenty particle arrays)."""
+    if a.ndim not in (1, 2) or a.shape[0] != perm.shape[0]:
+        return np.ascontiguousarray(a[perm])
+    a = np.ascontiguousarray(a)
+    out = np.empty_like(a)
+    (_take_1d if a.ndim == 1 else _take_2d)(a, perm, out)
+    return out
+
+
 @njit(cache=True)
 def _cell_coords(key, dims):
     ix = key % dims[0]
@@ -131,6 +155,7 @@ def _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, o
                     out[p + q] = scan[q]
 
 
+@njit(cache=True)
 def _prefix(count, start):
     start[0] = 0
     for i in range(count.shape[0]):
