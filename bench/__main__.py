@@ -93,6 +93,14 @@ def bench_one(path: Path, steps: int, warmup: int) -> dict:
         sim.step()
     t_warm = time.perf_counter() - t0
     sim.timers.clear()
+    resorts = [0]
+    resort = sim.backend.resort
+
+    def counted_resort(state):
+        resorts[0] += 1
+        return resort(state)
+
+    sim.backend.resort = counted_resort
     n0 = sim.accounting.n_active
     t1 = time.perf_counter()
     for _ in range(steps):
@@ -104,6 +112,7 @@ def bench_one(path: Path, steps: int, warmup: int) -> dict:
     rows = np.flatnonzero(sim.state.active == 1)
     true_nbrs = (nb.nbr_end[rows] - nb.nbr_start[rows]).mean() if rows.size else 0.0
     return dict(deck=path.name, particles=int(n), steps=steps, wall=wall, neighbours=true_nbrs,
+                resorts=resorts[0],
                 psps=n * steps / wall, warmup=t_warm, warmup_steps=warmup,
                 timers=dict(sim.timers),
                 rows=sim.state.n, bytes_per_particle=peak_kb * 1024 / max(sim.state.n, 1),
@@ -114,7 +123,8 @@ def report(r: dict, out=sys.stdout) -> None:
     print(f"{r['deck']}: {r['particles']} particles, {r['steps']} steps, "
           f"{r['wall']:.2f} s -> {r['psps']:.3e} particle-steps/s "
           f"(first {r['warmup_steps']} cycles {r['warmup']:.1f} s); "
-          f"{r['neighbours']:.1f} true neighbours per particle", file=out)
+          f"{r['neighbours']:.1f} true neighbours per particle, {r['resorts']} re-sorts",
+          file=out)
     total = sum(r["timers"].values())
     for name, sec in sorted(r["timers"].items(), key=lambda kv: -kv[1]):
         print(f"    {name:<12} {sec / r['steps'] * 1e3:9.2f} ms/step  {100 * sec / total:5.1f} %",
