@@ -268,3 +268,40 @@ def test_resort_test_survives_a_nan_position():
     st.x[:, 0] += 0.3 * st.x[:, 2]          # enough shear for the voxel test
     st.x[5] = np.nan
     assert be.need_resort(st) in (True, False)
+
+
+def test_resort_test_is_safe_for_random_smooth_flows():
+    """Random smooth velocity fields (sums of sine modes) with growing and shrinking h,
+    in a tank with two walls: whenever the test lets the lists stand, classification
+    finds every pair within the support that brute force finds (real and mirrored)."""
+    from radsph.physics.ghosts import SymmetryPlanes
+
+    rng = np.random.default_rng(21)
+    x = rng.uniform(0.02, 0.98, (350, 3)) * [1.0, 0.6, 0.6]
+    planes = SymmetryPlanes(origin=[[0, 0, 0], [0, 0, 0]], normal=[[1, 0, 0], [0, 0, 1]],
+                            tied=[False, False], ilev=[1, 1])
+    st = make_state(x, rng.uniform(0.06, 0.08, x.shape[0]))
+    be = CpuBackend(st, {"Alpha_sort": 0.25, "Lneigh": 10_000, "Nneigh": 10_000}, planes)
+    be.resort(st)
+    kept = 0
+    for step in range(30):
+        k = rng.normal(size=(3, 3)) * 6.0
+        amp = rng.normal(size=(3, 3)) * 0.0008
+        ph = rng.uniform(0, 2 * np.pi, (3, 3))
+        act = st.active == 1
+        xa = st.x[act]
+        st.x[act] += sum(np.sin(xa @ k[m] + ph[m][0])[:, None] * amp[m] for m in range(3))
+        st.x[act] += [0.0, 0.0, -0.0006]
+        st.h[act] *= 1.0 + 0.002 * rng.uniform(-1, 1, int(act.sum()))
+        if be.need_resort(st):
+            be.resort(st)
+        else:
+            be.update_ghosts(st)
+            kept += 1
+        be.classify(st)
+        nb = st.neighbours
+        for i, want in _brute_true_pairs(st, be).items():
+            assert -1 not in want, f"step {step}: row {i} lacks a ghost"
+            assert set(nb.nbr[nb.nbr_start[i]:nb.nbr_end[i]].tolist()) == want, \
+                f"step {step}: row {i}"
+    assert kept > 5   # the lists were kept on several cycles, so the test was exercised
