@@ -224,17 +224,26 @@ def _spread_real(rstart, n_act, start, cand):
             cand[q + shift] = cand[q]
 
 
+@njit(cache=True)
 def ghost_boxes(ghost_of, gx, n):
     """``box[k] = (lo, hi)`` corners of the ghosts of image ``k``; lo > hi for none."""
     kp = ghost_of.shape[0]
     box = np.empty((kp, 2, 3))
-    box[:, 0, :] = 1.0
-    box[:, 1, :] = -1.0
     for k in range(kp):
-        g = ghost_of[k][ghost_of[k] >= 0] - n
-        if g.size:
-            box[k, 0] = gx[g].min(axis=0)
-            box[k, 1] = gx[g].max(axis=0)
+        for a in range(3):
+            box[k, 0, a] = np.inf
+            box[k, 1, a] = -np.inf
+        for j in range(ghost_of.shape[1]):
+            g = ghost_of[k, j]
+            if g < 0:
+                continue
+            for a in range(3):
+                box[k, 0, a] = min(box[k, 0, a], gx[g - n, a])
+                box[k, 1, a] = max(box[k, 1, a], gx[g - n, a])
+        if box[k, 0, 0] > box[k, 1, 0]:   # no ghost: an empty box, lo > hi
+            for a in range(3):
+                box[k, 0, a] = 1.0
+                box[k, 1, a] = -1.0
     return box
 
 
