@@ -33,7 +33,7 @@ def gather_only(nbr_start, nbr_end, nbr, rec, active, nmax, out):
         for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
             if active[i] != 1:
                 continue
-            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf)
+            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf, 0)
             s = 0.0
             for k in range(m):
                 s += buf[7, k]

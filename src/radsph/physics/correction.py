@@ -50,7 +50,7 @@ def correction_kernel(nbr_start, nbr_end, nbr, rec, active, part, order_tab, nma
             alpha[i] = 1.0
             if order < 0:
                 continue
-            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf)
+            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf, 0)
             if order == 0:
                 s = 0.0
                 g0 = 0.0

@@ -86,7 +86,7 @@ def density_kernel(nbr_start, nbr_end, nbr, rec, rho_old, active, alpha, dalpha,
         for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
             if active[i] != 1:
                 continue
-            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf)
+            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf, 0)
             al = alpha[i]
             ia = shared_row(dalpha, i)
             da0 = dalpha[ia, 0]

@@ -491,14 +491,12 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, n
             pmv[i] = 0.0
             if active[i] != 1:
                 continue
-            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf)
+            m = gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf, 4)   # + sw c rho m
             vi0 = rec[i, 3]
             vi1 = rec[i, 4]
             vi2 = rec[i, 5]
             for k in range(m):   # the other fields the neighbours need
                 j = jbuf[k]
-                for f in range(8, 12):
-                    buf[f, k] = rec[j, f]
                 if not uniform_q:
                     buf[BUF_Q, k] = rec[j, o_q]
                     buf[BUF_Q + 1, k] = rec[j, o_q + 1]

@@ -24,10 +24,12 @@ BLOCK = 64
 
 
 @njit(cache=True, inline="always")
-def gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf):
-    """Copy rows 0-7 of the active neighbours of ``i`` into the columns of ``buf``, their
-    indices into ``jbuf``; return their number.  Rows deactivated after the classification
-    (``V = 0``) are left out, as if not listed."""
+def gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf, extra):
+    """Copy rows 0-7 of the active neighbours of ``i`` into the columns of ``buf``, and
+    record fields ``8 .. 7 + extra`` as they are into rows ``8 .. 7 + extra`` (the force
+    records' sw c rho m: one pass over the neighbours' records), their indices into
+    ``jbuf``; return their number.  Rows deactivated after the classification (``V = 0``)
+    are left out, as if not listed."""
     xi0 = rec[i, 0]
     xi1 = rec[i, 1]
     xi2 = rec[i, 2]
@@ -48,6 +50,8 @@ def gather_neighbours(nbr_start, nbr_end, nbr, rec, i, buf, jbuf):
         buf[5, m] = vi2 - rec[j, 5]
         buf[6, m] = 0.5 * (hi + rec[j, 6])
         buf[7, m] = rec[j, 7]
+        for f in range(8, 8 + extra):
+            buf[f, m] = rec[j, f]
         jbuf[m] = j
         m += 1
     return m
