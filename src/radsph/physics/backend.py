@@ -199,6 +199,7 @@ class CpuBackend:
         self._gxmid = np.zeros((0, 3))
         self._sorted = np.zeros(0, np.uint8)
         self._own_images = np.zeros((0, 1), np.uint64)   # image_bits of the last re-sort
+        self._image_used = np.zeros(1, np.uint8)          # images with ghosts, same sort
         self._cand_max = 0
         self._grstab = np.zeros((0, 6))
         self._records = np.zeros(0)

@@ -90,6 +90,21 @@ def _cell_coords(key, dims):
     return ix, t % dims[1], t // dims[1]
 
 
+@njit(cache=True, inline="always")
+def _cell_rows(cell_start, dims, ix, cy, cz):
+    """Rows ``[c0, c1)`` of the cells ``ix - 1 .. ix + 1`` of the x row ``(cy, cz)``
+    (contiguous: rows are in cell order, x fastest)."""
+    k0 = (cz * dims[1] + cy) * dims[0]
+    return (cell_start[k0 + max(ix - 1, 0)],
+            cell_start[k0 + min(ix + 1, dims[0] - 1) + 1])
+
+
+@njit(cache=True, inline="always")
+def _gap(xi0, xi1, xi2, hi, x, h, j):
+    """``(|x_i - x_j|^2, h_i + h_j)``."""
+    return (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2, hi + h[j]
+
+
 @njit(parallel=True, cache=True, error_model="numpy")
 def _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
     """Candidates of each active row among the 27 cells around it.  Branch-free: every row
@@ -104,12 +119,9 @@ def _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
         c = 0
         for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
             for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
-                k0 = (cz * dims[1] + cy) * dims[0]
-                c0 = cell_start[k0 + max(ix - 1, 0)]
-                c1 = cell_start[k0 + min(ix + 1, dims[0] - 1) + 1]
+                c0, c1 = _cell_rows(cell_start, dims, ix, cy, cz)
                 for j in range(c0, c1):
-                    d2 = (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2
-                    s = hi + h[j]
+                    d2, s = _gap(xi0, xi1, xi2, hi, x, h, j)
                     c += d2 <= fac2 * s * s
         count[i] = c - 1
 
@@ -131,21 +143,16 @@ def _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, o
             c = 0
             for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
                 for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
-                    k0 = (cz * dims[1] + cy) * dims[0]
-                    c0 = cell_start[k0 + max(ix - 1, 0)]
-                    c1 = cell_start[k0 + min(ix + 1, dims[0] - 1) + 1]
+                    c0, c1 = _cell_rows(cell_start, dims, ix, cy, cz)
                     for j in range(c0, c1):
-                        d2 = (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2
-                        s = hi + h[j]
+                        d2, s = _gap(xi0, xi1, xi2, hi, x, h, j)
                         scan[c] = j
                         c += (d2 <= fac2 * s * s) and j != i
             p = start[i]
             if full[i] > nneigh:
                 rat = np.empty(c)
                 for q in range(c):
-                    j = scan[q]
-                    d2 = (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2
-                    s = hi + h[j]
+                    d2, s = _gap(xi0, xi1, xi2, hi, x, h, scan[q])
                     rat[q] = d2 / (s * s)
                 keep = np.sort(scan[:c][np.argsort(rat, kind="mergesort")[:nneigh]])
                 for q in range(nneigh):
@@ -226,7 +233,8 @@ def _spread_real(rstart, n_act, start, cand):
 
 @njit(cache=True)
 def ghost_boxes(ghost_of, gx, n):
-    """``box[k] = (lo, hi)`` corners of the ghosts of image ``k``; lo > hi for none."""
+    """``box[k] = (lo, hi)`` corners of the ghosts of image ``k``; lo > hi (inf, -inf)
+    for none."""
     kp = ghost_of.shape[0]
     box = np.empty((kp, 2, 3))
     for k in range(kp):
@@ -240,10 +248,6 @@ def ghost_boxes(ghost_of, gx, n):
             for a in range(3):
                 box[k, 0, a] = min(box[k, 0, a], gx[g - n, a])
                 box[k, 1, a] = max(box[k, 1, a], gx[g - n, a])
-        if box[k, 0, 0] > box[k, 1, 0]:   # no ghost: an empty box, lo > hi
-            for a in range(3):
-                box[k, 0, a] = 1.0
-                box[k, 1, a] = -1.0
     return box
 
 

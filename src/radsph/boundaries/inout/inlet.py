@@ -31,8 +31,8 @@ from numba import njit
 
 from radsph.boundaries.inout import reserve as reserve_ops
 from radsph.boundaries.inout.functions import lookup
-from radsph.boundaries.inout.surfaces import FAR, segment_centroids, segment_normals
-from radsph.boundaries.inout.zones import Condition, impose_normal_velocity
+from radsph.boundaries.inout.surfaces import segment_centroids, segment_normals
+from radsph.boundaries.inout.zones import Condition, impose_normal_velocity, in_inlet_zone
 from radsph.errors import SolverStop
 
 _INJECT_TOL = 1e-9
@@ -44,15 +44,11 @@ def _set_zone_velocity(rows, d, n, vn, dist, flag, v, mass, zone, zone_normal, z
     rows of the zone ``0 <= d < Dist`` get ``v = Vn n`` and the zone flag, normal and
     distance.  Returns, in row order, the work ``m (Vn^2 - |v_old|^2)/2`` of each zone row
     (summed by the caller)."""
-    k = 0
-    for q in range(rows.shape[0]):
-        if 0.0 <= d[q] < dist and d[q] < FAR:
-            k += 1
-    work = np.empty(k)
+    work = np.empty(rows.shape[0])
     k = 0
     for q in range(rows.shape[0]):
         dq = d[q]
-        if not (0.0 <= dq < dist and dq < FAR):
+        if not in_inlet_zone(dq, dist):
             continue
         i = rows[q]
         v2 = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1] + v[i, 2] * v[i, 2]
@@ -63,7 +59,7 @@ def _set_zone_velocity(rows, d, n, vn, dist, flag, v, mass, zone, zone_normal, z
             zone_normal[i, a] = n[q, a]
         zone[i] = flag
         zone_dist[i] = dq
-    return work
+    return work[:k]
 
 
 class InletCondition(Condition):

@@ -43,6 +43,7 @@ from radsph.boundaries.inout.zones import (
     PARALLEL_MIN_ROWS,
     Condition,
     in_box,
+    in_outflow_zone,
     set_end_velocity,
 )
 
@@ -61,7 +62,7 @@ def _mark_outflow_zone(rows, d, n, dist, flag, first, v, sig, zone, zone_normal,
     for q in prange(rows.shape[0]):
         i = rows[q]
         dq = d[q]
-        in_zone = (dq < 0.0) and (dq > -dist)
+        in_zone = in_outflow_zone(dq, dist)
         if in_zone:
             zone[i] = flag
             zone_dist[i] = dq

@@ -252,14 +252,37 @@ def _non_outgoing(active, zone, is_inlet_flag, out):
         out[i] = 1 if active[i] == 1 and is_inlet_flag[zone[i]] else 0
 
 
+@njit(cache=True, inline="always")
+def in_inlet_zone(d, dist):
+    """Signed distance ``d`` inside an inlet zone: ``0 <= d < Dist`` (``FAR``: none)."""
+    return 0.0 <= d < dist and d < FAR
+
+
+@njit(cache=True, inline="always")
+def in_outflow_zone(d, dist):
+    """Signed distance ``d`` inside an outlet / NRF zone: ``-Dist < d < 0``."""
+    return d < 0.0 and d > -dist
+
+
+@njit(cache=True)
+def _zone_masks(d, dist):
+    """Inlet and outlet / NRF zone masks of an array of distances."""
+    inlet = np.empty(d.shape[0], np.bool_)
+    outflow = np.empty(d.shape[0], np.bool_)
+    for q in range(d.shape[0]):
+        inlet[q] = in_inlet_zone(d[q], dist)
+        outflow[q] = in_outflow_zone(d[q], dist)
+    return inlet, outflow
+
+
 def inlet_zone(d: np.ndarray, Dist: float) -> np.ndarray:
-    """Mask of the inlet zone ``0 <= d < Dist``."""
-    return (d >= 0.0) & (d < Dist) & (d < FAR)
+    """Mask of the inlet zone (``in_inlet_zone``) over an array of distances."""
+    return _zone_masks(np.ascontiguousarray(d, np.float64), float(Dist))[0]
 
 
 def outlet_zone(d: np.ndarray, Dist: float) -> np.ndarray:
-    """Mask of the outlet / NRF zone ``-Dist < d < 0``."""
-    return (d < 0.0) & (d > -Dist)
+    """Mask of the outlet / NRF zone (``in_outflow_zone``) over an array of distances."""
+    return _zone_masks(np.ascontiguousarray(d, np.float64), float(Dist))[1]
 
 
 def non_outgoing(state, is_inlet_flag: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
