@@ -121,8 +121,10 @@ class Simulation:
         from radsph.loads import build_gravities
         from radsph.physics.backend import CpuBackend
         from radsph.physics.ghosts import SymmetryPlanes
+        from radsph.resources import give_back_freed_arrays
         from radsph.state_builder import build_state
 
+        give_back_freed_arrays()    # resident memory = memory in use, at every re-sort
         self.model = model
         self.state, self.nodes = build_state(model)
         self.planes = SymmetryPlanes.from_sphbcs(model.sphbcs)

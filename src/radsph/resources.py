@@ -89,3 +89,34 @@ def memory_shortfall(n_rows: int, nneigh: int = 240) -> tuple[int, int] | None:
         return None
     need = estimate_bytes(n_rows, nneigh)
     return (need, avail) if need > avail else None
+
+
+#: arrays larger than this [B] are mapped from the system one by one and given back to it
+#: when freed (glibc's ``M_MMAP_THRESHOLD``)
+MMAP_THRESHOLD = 256 * 1024
+_M_MMAP_THRESHOLD = -3     # the mallopt parameter number (glibc malloc.h)
+
+
+def give_back_freed_arrays() -> bool:
+    """Make the C allocator map every large block on its own and unmap it when freed
+    (glibc only; False elsewhere or when it refuses).
+
+    By default glibc raises its mapping threshold each time a mapped block is freed, so
+    the arrays of the next re-sort come from the heap, where freed blocks of one size
+    stay resident beside new ones of another: the resident memory of a run then grows
+    from re-sort to re-sort by chance (0.9 to 1.2 kB per particle, the same deck twice).
+    With a fixed threshold the resident memory is the memory in use."""
+    try:
+        import ctypes
+        import ctypes.util
+
+        name = ctypes.util.find_library("c")
+        if not name:
+            return False
+        libc = ctypes.CDLL(name)
+        if not hasattr(libc, "mallopt") or not hasattr(libc, "gnu_get_libc_version"):
+            return False
+        return bool(libc.mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD))
+    except (OSError, AttributeError):
+        return False
+

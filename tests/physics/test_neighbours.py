@@ -121,6 +121,39 @@ def test_nneigh_keeps_the_nearest_and_lneigh_reduces_h():
     assert counts.max() < 60
 
 
+def test_nneigh_cap_next_to_walls_keeps_the_ghosts_of_the_kept_rows():
+    """Rows beyond Nneigh real candidates next to planes: each row's list is its Nneigh
+    nearest real candidates (ascending) followed by the ghosts, within the search
+    radius, of those rows and of itself, and nothing else (the list is one compact CSR:
+    the rows capped keep fewer ghosts than their full neighbourhood has)."""
+    from radsph.physics.ghosts import SymmetryPlanes
+
+    rng = np.random.default_rng(3)
+    x = rng.uniform(0.0, 1.0, (500, 3)) * [1.0, 1.0, 0.5]
+    planes = SymmetryPlanes(origin=[[0, 0, 0], [0, 0, 0]], normal=[[0, 0, 1], [1, 0, 0]],
+                            tied=[False, False], ilev=[1, 1])
+    st = make_state(x, np.full(x.shape[0], 0.12))
+    be = CpuBackend(st, {"Alpha_sort": 0.25, "Lneigh": 10_000, "Nneigh": 30}, planes)
+    be.resort(st)
+    nb, g, n = st.neighbours, st.ghosts, st.n
+    assert nb.cand_start[-1] == nb.cand.size and g.n > 0
+    capped_near_wall = 0
+    for i in range(n):
+        c = nb.cand[nb.cand_start[i]:nb.cand_start[i + 1]]
+        real, ghosts = c[c < n], c[c >= n]
+        assert real.size <= 30 and np.all(np.diff(real) > 0)
+        assert np.array_equal(c[:real.size], real)
+        keep = np.r_[real, i]
+        d = np.linalg.norm(g.x - st.x[i], axis=1)
+        within = d ** 2 <= 1.25 * (st.h[i] + st.h[g.owner]) ** 2
+        want = np.flatnonzero(within & np.isin(g.owner, keep)) + n
+        assert set(ghosts.tolist()) == set(want.tolist()), f"row {i}"
+        full = np.linalg.norm(st.x - st.x[i], axis=1) ** 2 <= 1.25 * (st.h[i] + st.h) ** 2
+        if full.sum() - 1 > 30 and np.count_nonzero(within) > want.size:
+            capped_near_wall += 1
+    assert capped_near_wall > 0     # some rows did drop ghosts with the cap
+
+
 def test_resort_criterion_triggers_on_displacement():
     st = _random_state(n=300, n_reserve=0)
     be = CpuBackend(st, None, None)

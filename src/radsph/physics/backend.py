@@ -346,6 +346,9 @@ class CpuBackend:
         Crossed particles are reflected first (as in ``need_resort``), so that no active
         particle stays behind a plane on cycles that re-sort (decisions.md 9)."""
         self._alloc(state.n)
+        # the pair loops' scratch records hold nothing from one use to the next: given
+        # back for the re-sort's own temporaries (its peak), taken again by the next pass
+        self._records = np.zeros(0)
         self.rebound(state)
         size, lo, dims, keys = cell_grid(state.x, state.h, state.active, self.alpha_sort)
         perm = cell_permutation(keys)

@@ -100,6 +100,13 @@ def _cell_rows(cell_start, dims, ix, cy, cz):
 
 
 @njit(cache=True, inline="always")
+def _row_head(x, h, keys, dims, i):
+    """``(cell ix, iy, iz, x_i, y_i, z_i, h_i)`` of row i for a scan of the cells."""
+    ix, iy, iz = _cell_coords(keys[i], dims)
+    return ix, iy, iz, x[i, 0], x[i, 1], x[i, 2], h[i]
+
+
+@njit(cache=True, inline="always")
 def _gap(xi0, xi1, xi2, hi, x, h, j):
     """``(|x_i - x_j|^2, h_i + h_j)``."""
     return (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2, hi + h[j]
@@ -111,11 +118,7 @@ def _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
     of the cells adds its test, and the row itself (distance 0, always within) is taken
     off at the end, so the compiler vectorises the loop over a cell's rows."""
     for i in prange(n_act):
-        ix, iy, iz = _cell_coords(keys[i], dims)
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2]
-        hi = h[i]
+        ix, iy, iz, xi0, xi1, xi2, hi = _row_head(x, h, keys, dims, i)
         c = 0
         for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
             for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
@@ -135,11 +138,7 @@ def _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, o
     for blk in prange((n_act + 63) // 64):
         scan = np.empty(max(scan_max, 1), np.int32)
         for i in range(blk * 64, min(n_act, (blk + 1) * 64)):
-            ix, iy, iz = _cell_coords(keys[i], dims)
-            xi0 = x[i, 0]
-            xi1 = x[i, 1]
-            xi2 = x[i, 2]
-            hi = h[i]
+            ix, iy, iz, xi0, xi1, xi2, hi = _row_head(x, h, keys, dims, i)
             c = 0
             for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
                 for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
@@ -169,12 +168,66 @@ def _prefix(count, start):
         start[i + 1] = start[i] + count[i]
 
 
+@njit(cache=True, inline="always")
+def _box_gap2(box, k, x, i):
+    """Squared distance from ``x_i`` to the box of the ghosts of image ``k`` (inf: none)."""
+    if box[k, 0, 0] > box[k, 1, 0]:
+        return np.inf
+    e2 = 0.0
+    for a in range(3):
+        e = max(box[k, 0, a] - x[i, a], x[i, a] - box[k, 1, a], 0.0)
+        e2 += e * e
+    return e2
+
+
+@njit(cache=True, inline="always")
+def _ghost_within(x, h, i, g, gx, gowner, n, fac2):
+    """Ghost ``g`` (extended index) is a candidate of row i: ``d^2 <= fac2 (h_i + h_o)^2``."""
+    o = gowner[g - n]
+    d2 = ((x[i, 0] - gx[g - n, 0]) ** 2 + (x[i, 1] - gx[g - n, 1]) ** 2
+          + (x[i, 2] - gx[g - n, 2]) ** 2)
+    s = h[i] + h[o]
+    return d2 <= fac2 * s * s
+
+
 @njit(parallel=True, cache=True, error_model="numpy")
-def _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, box, hmax, start,
-                out, count, fill, rcount=None):
-    """Count (fill=False) or store (fill=True) the ghost candidates of each active row.
-    Row i's real candidates are ``rcand[rstart[i]:rstart[i+1]]``, or, with ``rcount``, the
-    first ``rcount[i]`` entries from ``rstart[i]`` (the full list, real block first).
+def _count_ghosts(x, h, n, n_act, keys, cell_start, dims, fac2, ghost_of, gx, gowner, box,
+                  hmax, count):
+    """Ghost candidates of each active row, counted from the cells (no candidate list
+    needed): the ghosts of image ``k`` of the row itself and of its real candidates (the
+    27 cells, the test of ``_count_real``) within ``sqrt(fac2) (h_i + h_o)``.  Images whose
+    ghost box is out of reach of row i are skipped, so rows far from every plane only
+    test the boxes.  For a row with more than ``nneigh`` real candidates this counts the
+    ghosts of all of them, an upper bound of what the capped list keeps."""
+    kp = ghost_of.shape[0]
+    for i in prange(n_act):
+        ix, iy, iz, xi0, xi1, xi2, hi = _row_head(x, h, keys, dims, i)
+        reach = hi + hmax
+        reach2 = fac2 * reach * reach
+        c = 0
+        for k in range(kp):
+            if _box_gap2(box, k, x, i) > reach2:
+                continue
+            for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
+                for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
+                    c0, c1 = _cell_rows(cell_start, dims, ix, cy, cz)
+                    for j in range(c0, c1):
+                        g = ghost_of[k, j]
+                        if g < 0:
+                            continue
+                        d2, s = _gap(xi0, xi1, xi2, hi, x, h, j)
+                        if d2 <= fac2 * s * s and _ghost_within(x, h, i, g, gx, gowner, n,
+                                                                fac2):
+                            c += 1
+        count[i] = c
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def _fill_ghosts(x, h, n, n_act, start, rcount, cand, ghost_of, gx, gowner, fac2, box,
+                 hmax, count):
+    """Store the ghost candidates of each active row after its real block
+    ``cand[start[i]:start[i] + rcount[i]]`` (ascending), image by image, the ghosts of the
+    real candidates and of the row itself in ascending row order; ``count[i]`` = how many.
 
     ``box[k]`` = (lo, hi) of the ghosts of image ``k`` (lo > hi when it has none): an image
     whose box is farther from ``x_i`` than ``sqrt(fac2) (h_i + h_max)`` holds no candidate
@@ -182,53 +235,46 @@ def _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, box, 
     kp = ghost_of.shape[0]
     for i in prange(n_act):
         c = 0
-        p0 = rstart[i]
-        p1 = rstart[i + 1] if rcount is None else rstart[i] + rcount[i]
+        p0 = start[i]
+        p1 = start[i] + rcount[i]
         reach = h[i] + hmax
         reach2 = fac2 * reach * reach
         for k in range(kp):
-            if box[k, 0, 0] > box[k, 1, 0]:
-                continue
-            e2 = 0.0
-            for a in range(3):
-                e = max(box[k, 0, a] - x[i, a], x[i, a] - box[k, 1, a], 0.0)
-                e2 += e * e
-            if e2 > reach2:
+            if _box_gap2(box, k, x, i) > reach2:
                 continue
             own_done = False
             q = p0
             while q < p1 or not own_done:
-                if not own_done and (q >= p1 or rcand[q] > i):
+                if not own_done and (q >= p1 or cand[q] > i):
                     j = np.int64(i)
                     own_done = True
                 else:
-                    j = np.int64(rcand[q])
+                    j = np.int64(cand[q])
                     q += 1
                 g = ghost_of[k, j]
                 if g < 0:
                     continue
-                o = gowner[g - n]
-                d2 = ((x[i, 0] - gx[g - n, 0]) ** 2 + (x[i, 1] - gx[g - n, 1]) ** 2
-                      + (x[i, 2] - gx[g - n, 2]) ** 2)
-                s = h[i] + h[o]
-                if d2 <= fac2 * s * s:
-                    if fill:
-                        out[start[i] + (p1 - p0) + c] = g
+                if _ghost_within(x, h, i, g, gx, gowner, n, fac2):
+                    cand[p1 + c] = g
                     c += 1
         count[i] = c
 
 
 @njit(cache=True)
-def _spread_real(rstart, n_act, start, cand):
-    """Move each row's real block from ``rstart[i]`` to ``start[i]`` (>= it) in ``cand``,
-    last row first and each block from its end, so that no entry is overwritten before it
-    is moved."""
-    for i in range(n_act - 1, -1, -1):
-        shift = start[i] - rstart[i]
+def _close_gaps(start, used, cand):
+    """Move each row's ``used[i]`` leading entries from ``start[i]`` to the prefix sum of
+    ``used`` (never to the right: row by row from the first, each block from its start),
+    and return that prefix sum."""
+    m = start.shape[0] - 1
+    new = np.zeros(m + 1, np.int64)
+    for i in range(m):
+        new[i + 1] = new[i] + used[i]
+        shift = start[i] - new[i]
         if shift == 0:
             continue
-        for q in range(rstart[i + 1] - 1, rstart[i] - 1, -1):
-            cand[q + shift] = cand[q]
+        for q in range(used[i]):
+            cand[new[i] + q] = cand[start[i] + q]
+    return new
 
 
 @njit(cache=True)
@@ -266,32 +312,31 @@ def build_candidates(x, h, active, alpha, nneigh, ghost_of, gx, gowner, grid=Non
     fac2 = 1.0 + alpha
     full = np.zeros(n, np.int64)
     _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full)
-    rstart = np.zeros(n + 1, np.int64)
-    _prefix(np.minimum(full, nneigh), rstart)
-    rcand = np.zeros(int(rstart[-1]), np.int32)
-    _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, rstart, rcand,
+    rcount = np.minimum(full, nneigh)
+    gcount = np.zeros(n, np.int64)
+    if gowner.shape[0]:
+        box = ghost_boxes(ghost_of, gx, n)
+        hmax = float(h[gowner].max())
+        _count_ghosts(x, h, n, n_act, keys, cell_start, dims, fac2, ghost_of, gx, gowner,
+                      box, hmax, gcount)
+    # the list is allocated once, at its final size: real block then ghosts per row
+    # (growing a real-only list would copy it: some 270 B per particle more at the peak
+    # of a re-sort)
+    start = np.zeros(n + 1, np.int64)
+    _prefix(rcount + gcount, start)
+    cand = np.zeros(int(start[-1]), np.int32)
+    _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, cand,
                27 * int(np.diff(cell_start).max(initial=0)))
     if gowner.shape[0] == 0:
-        return rstart, rcand
-    # (the count arrays are reused in place: this is the peak of a re-sort)
-    rcount = np.minimum(full, nneigh, out=full)
-    gcount = np.zeros(n, np.int64)
-    box = ghost_boxes(ghost_of, gx, n)
-    hmax = float(h[gowner].max())
-    _ghost_pass(x, h, n, n_act, rstart, rcand, ghost_of, gx, gowner, fac2, box, hmax, rstart,
-                rcand, gcount, False)
-    gcount += rcount              # the full counts (the fill pass rewrites gcount)
-    start = np.zeros(n + 1, np.int64)
-    _prefix(gcount, start)
-    # the real list grows in place into the full one (realloc; no second list alive at
-    # once: about 250 B per particle less at the peak of a re-sort), the real blocks are
-    # moved to their final offsets, and the ghost pass reads each row's real candidates
-    # where they now are
-    cand = rcand
-    cand.resize(int(start[-1]), refcheck=False)
-    _spread_real(rstart, n_act, start, cand)
-    _ghost_pass(x, h, n, n_act, start, cand, ghost_of, gx, gowner, fac2, box, hmax, start,
-                cand, gcount, True, rcount)
+        return start, cand
+    used = gcount
+    _fill_ghosts(x, h, n, n_act, start, rcount, cand, ghost_of, gx, gowner, fac2, box, hmax,
+                 used)
+    used += rcount
+    if start[-1] != used.sum():
+        # rows beyond nneigh real candidates keep fewer ghosts than were counted
+        start = _close_gaps(start, used, cand)
+        cand = cand[:start[-1]].copy()
     return start, cand
 
 
