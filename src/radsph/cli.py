@@ -42,6 +42,9 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("cases", nargs="*")
     v.add_argument("--long", action="store_true", help="full resolutions and end times")
     v.add_argument("--out", default=None)
+    v.add_argument("--reuse", action="store_true",
+                   help="take the runs saved in OUT/records that are still valid for the "
+                        "present decks and code; run only the others")
 
     b = sub.add_parser("bench", help="run the benchmarks")
     b.add_argument("args", nargs=argparse.REMAINDER)

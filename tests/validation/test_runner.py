@@ -1,6 +1,7 @@
 """The runner writes decks, runs them (here with a stand-in solver), compares and reports."""
 
 import argparse
+import json
 from types import SimpleNamespace
 
 import numpy as np
@@ -68,11 +69,49 @@ def test_plan_and_command(tmp_path, monkeypatch):
     assert [r for _, r in runner.plan(c3_sod, long=True)] == [200, 400, 800]
     seen = {}
 
-    def fake_validate(names, long, out, threads):
-        seen.update(names=names, long=long, out=out)
+    def fake_validate(names, long, out, threads, reuse):
+        seen.update(names=names, long=long, out=out, reuse=reuse)
         return tmp_path / "report.md", [SimpleNamespace(passed=True)]
 
     monkeypatch.setattr(runner, "validate", fake_validate)
-    args = argparse.Namespace(cases=["OB-1"], long=True, out=None)
+    args = argparse.Namespace(cases=["OB-1"], long=True, out=None, reuse=True)
     assert runner.validate_command(args) == 0
-    assert seen == dict(names=["OB-1"], long=True, out="validation")
+    assert seen == dict(names=["OB-1"], long=True, out="validation", reuse=True)
+
+
+def test_saved_runs_are_reused_only_while_deck_and_code_are_unchanged(tmp_path, monkeypatch):
+    from radsph.validation import records
+
+    run, calls = fake_solver()
+    quiet = dict(out=tmp_path, runner=run, progress=lambda s: None)
+    _, first = runner.validate(["C-3"], **quiet)
+    saved = tmp_path / "records" / "C-3_base_200.json"
+    assert saved.is_file() and len(calls) == 1
+    path, again = runner.validate(["C-3"], reuse=True, **quiet)
+    assert len(calls) == 1                      # nothing ran: the saved run was taken
+    assert ([json.dumps(r.as_dict(), default=float) for r in again[0].rows]
+            == [json.dumps(r.as_dict(), default=float) for r in first[0].rows])
+    assert again[0].saved and "1 of 1 runs are saved runs reused" in path.read_text()
+    assert (tmp_path / "C-3.png").stat().st_size > 1000        # curves kept for the plot
+    # a different deck (another end time) makes the saved run out of date
+    monkeypatch.setattr(c3_sod, "TEND", c3_sod.TEND * 1.01)
+    runner.validate(["C-3"], reuse=True, **quiet)
+    assert len(calls) == 2
+    # so does different solver code
+    monkeypatch.undo()
+    runner.validate(["C-3"], **quiet)
+    assert len(calls) == 3
+    digests = dict(records.code_digests())
+    monkeypatch.setattr(records, "code_digests", lambda: dict(digests, solver="changed"))
+    runner.validate(["C-3"], reuse=True, **quiet)
+    assert len(calls) == 4
+
+
+def test_code_digest_ignores_docstrings_and_comments(tmp_path):
+    from radsph.validation.records import _code_of
+
+    a, b, c = (tmp_path / n for n in ("a.py", "b.py", "c.py"))
+    a.write_text('"""Module."""\ndef f(x):\n    """Doc."""\n    return x + 1\n')
+    b.write_text('"""Other words."""\n\n\ndef f(x):  # note\n    return x + 1\n')
+    c.write_text('def f(x):\n    return x + 2\n')
+    assert _code_of(a) == _code_of(b) != _code_of(c)

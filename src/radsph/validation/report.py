@@ -27,6 +27,7 @@ class RunRecord:
     status: str = "ok"  # 'ok', or the reason the run gave no result
     measured: dict = field(default_factory=dict)
     reference: dict = field(default_factory=dict)
+    saved: str = ""    # when the run was saved, for a run reused from records.py
 
     @property
     def particle_steps_per_s(self) -> float:

@@ -17,6 +17,7 @@ import traceback
 from pathlib import Path
 
 from radsph.validation import cases as case_registry
+from radsph.validation import records as records_io
 from radsph.validation.cases._common import load_setup, setup_line
 from radsph.validation.report import RunRecord, convergence, plot_case, write_markdown
 
@@ -33,9 +34,13 @@ def plan(mod, long: bool) -> list[tuple]:
     return [(v, r) for v in mod.VARIANTS[key] for r in mod.RESOLUTIONS[key]]
 
 
+def case_folder(work: Path, mod, resolution: int, variant) -> Path:
+    return Path(work) / mod.NAME / f"{variant or 'base'}_{resolution}"
+
+
 def run_case(mod, resolution: int, variant, work: Path, threads=None, runner=None) -> RunRecord:
     """Write, run, measure and compare one case; never raises for a failed run."""
-    folder = Path(work) / mod.NAME / f"{variant or 'base'}_{resolution}"
+    folder = case_folder(work, mod, resolution, variant)
     deck = mod.write_deck(folder, resolution, variant)
     setup = load_setup(folder)
     ref = mod.reference(setup)
@@ -89,31 +94,61 @@ def convergence_quantity(records_modules: dict):
 
 
 def validate(names=(), long: bool = False, out: str | Path = "validation", threads=None,
-             runner=None, progress=print) -> tuple[Path, list[RunRecord]]:
+             runner=None, progress=print, reuse: bool = False) -> tuple[Path, list[RunRecord]]:
+    """Run the planned cases and write ``out/report.md`` (rewritten after every case, so
+    that a long set interrupted keeps the report of what ran).  Every run is saved in
+    ``out/records`` (records.py); with ``reuse`` a saved run that is still valid for its
+    deck and the present code is taken instead of running it again."""
     out = Path(out)
     work = out / "work"
     mods = selected_cases(names)
     records: list[RunRecord] = []
     by_name = {m.NAME: m for m in mods}
+    planned = [(m, v, r) for m in mods for v, r in plan(m, long)]
+    notes = ["Set: " + ("long (--long)" if long else "default (reduced)") + "; cases: "
+             + ", ".join(m.NAME for m in mods) + ".",
+             "Errors: rel = |m - r| / |r|, abs = |m - r|, norm = an error norm; "
+             "'info' rows carry no tolerance."]
+    path = out / "report.md"
     for mod in mods:
         recs = []
         for variant, res in plan(mod, long):
-            progress(f"validate {mod.NAME} {variant or ''} N={res} ...")
-            rec = run_case(mod, res, variant, work, threads=threads, runner=runner)
-            progress(f"  {'pass' if rec.passed else 'FAIL'} ({_fmt_time(rec.wall_time)})")
+            rec = _reused(mod, res, variant, work, out) if reuse else None
+            if rec is not None:
+                progress(f"validate {mod.NAME} {variant or ''} N={res}: saved run of "
+                         f"{rec.saved} reused")
+            else:
+                progress(f"validate {mod.NAME} {variant or ''} N={res} ...")
+                rec = run_case(mod, res, variant, work, threads=threads, runner=runner)
+                progress(f"  {'pass' if rec.passed else 'FAIL'} ({_fmt_time(rec.wall_time)})")
+                folder = case_folder(work, mod, res, variant)
+                records_io.save(rec, records_io.record_path(out / "records", mod.NAME,
+                                                            variant, res),
+                                records_io.deck_digest(folder))
             recs.append(rec)
         records.extend(recs)
         try:
             plot_case(out / f"{mod.NAME}.png", f"{mod.NAME} {mod.TITLE}", recs)
         except Exception as exc:  # a plot must not lose the report
             progress(f"  plot failed: {exc}")
-    conv = convergence(records, convergence_quantity(by_name))
-    notes = ["Set: " + ("long (--long)" if long else "default (reduced)") + "; cases: "
-             + ", ".join(m.NAME for m in mods) + ".",
-             "Errors: rel = |m - r| / |r|, abs = |m - r|, norm = an error norm; "
-             "'info' rows carry no tolerance."]
-    path = write_markdown(out / "report.md", records, conv, "radsph validation report", notes)
+        conv = convergence(records, convergence_quantity(by_name))
+        missing = [f"{m.NAME} {v or '-'} {r}" for m, v, r in planned[len(records):]]
+        extra = ([f"Not run yet ({len(missing)}): " + ", ".join(missing) + "."]
+                 if missing else [])
+        reused = [r for r in records if r.saved]
+        if reused:
+            extra.append(f"{len(reused)} of {len(records)} runs are saved runs reused "
+                         "(--reuse; out/records), valid for the present decks and code.")
+        path = write_markdown(path, records, conv, "radsph validation report", notes + extra)
     return path, records
+
+
+def _reused(mod, res: int, variant, work: Path, out: Path) -> RunRecord | None:
+    """The saved run of a case if its deck (written again now) and the code are unchanged."""
+    folder = case_folder(work, mod, res, variant)
+    mod.write_deck(folder, res, variant)
+    return records_io.load(records_io.record_path(out / "records", mod.NAME, variant, res),
+                           records_io.deck_digest(folder))
 
 
 def _fmt_time(t: float) -> str:
@@ -122,6 +157,7 @@ def _fmt_time(t: float) -> str:
 
 def validate_command(args) -> int:
     path, records = validate(getattr(args, "cases", ()) or (), long=bool(args.long),
-                             out=args.out or "validation", threads=getattr(args, "threads", None))
+                             out=args.out or "validation", threads=getattr(args, "threads", None),
+                             reuse=bool(getattr(args, "reuse", False)))
     print(f"report: {path}")
     return 0 if all(r.passed for r in records) else 1

@@ -1,0 +1,148 @@
+"""Saved validation runs: one JSON file per case x variant x resolution, reusable later.
+
+A long validation set takes hours; ``radsph validate --reuse`` assembles the report from
+the runs saved by earlier invocations and only runs what is missing or out of date.  A
+saved run is reused only when nothing that could change its numbers has changed:
+
+* ``deck``: the SHA-256 of the deck files the case generator writes now;
+* ``solver``: the SHA-256 of the code of the solver (every module of ``radsph`` outside
+  ``radsph.validation``), with the NumPy and Numba versions;
+* ``measure``: the same for the modules that measure and compare (the case modules,
+  ``metrics``, ``references``).
+
+The code digests are taken from the syntax tree with the docstrings removed (comments are
+not in it), so editing documentation keeps the saved runs valid, and changing any
+statement invalidates them.  The curves kept for the plots are thinned to at most
+``CURVE_POINTS`` points each.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+import json
+import math
+import time
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from radsph.validation.metrics import Row
+from radsph.validation.report import RunRecord
+
+CURVE_POINTS = 2000
+FORMAT = 1
+
+
+def _code_of(path: Path) -> str:
+    """The syntax tree of a Python file without its docstrings, as text."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
+                and body and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant)
+                and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree, include_attributes=False)
+
+
+def _digest_of(files: list[Path], root: Path, extra: str = "") -> str:
+    h = hashlib.sha256(extra.encode())
+    for f in sorted(files):
+        h.update(str(f.relative_to(root)).encode())
+        h.update(_code_of(f).encode())
+    return h.hexdigest()
+
+
+@lru_cache(maxsize=1)
+def code_digests() -> dict:
+    """``{"solver": ..., "measure": ...}`` of the installed radsph package."""
+    import numba
+
+    import radsph
+
+    root = Path(radsph.__file__).resolve().parent
+    val = root / "validation"
+    solver = [p for p in root.rglob("*.py") if val not in p.parents]
+    measure = sorted((val / "cases").glob("*.py")) + [val / "metrics.py", val / "references.py"]
+    versions = f"numpy {np.__version__}; numba {numba.__version__}"
+    return dict(solver=_digest_of(solver, root, versions), measure=_digest_of(measure, root))
+
+
+def deck_digest(folder: Path) -> str:
+    """SHA-256 of the ``*.rad`` files of a case folder (starter and engine decks)."""
+    h = hashlib.sha256()
+    for f in sorted(Path(folder).glob("*.rad")):
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def record_path(folder: Path, case: str, variant, resolution: int) -> Path:
+    return Path(folder) / f"{case}_{variant or 'base'}_{resolution}.json"
+
+
+def _thin(values, n: int):
+    a = np.asarray(values)
+    if a.ndim == 0 or a.shape[0] <= CURVE_POINTS:
+        return a
+    return a[np.linspace(0, a.shape[0] - 1, CURVE_POINTS).round().astype(int)]
+
+
+def _curves_out(curves: dict) -> dict:
+    out = {}
+    for name, c in (curves or {}).items():
+        n = len(np.asarray(c.get("x", [])))
+        out[name] = {k: (_thin(v, n).tolist() if isinstance(v, (list, np.ndarray)) else v)
+                     for k, v in c.items()}
+    return out
+
+
+def _num(v):
+    v = float(v)
+    return None if math.isnan(v) else v
+
+
+def save(rec: RunRecord, path: Path, deck: str) -> Path:
+    """Write one run (rows, set-up, performance, curves) with the digests it depends on."""
+    data = dict(format=FORMAT, saved=time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
+                digests=dict(deck=deck, **code_digests()),
+                case=rec.case, title=rec.title, variant=rec.variant, resolution=rec.resolution,
+                setup=rec.setup, wall_time=_num(rec.wall_time), cycles=rec.cycles,
+                n_particles=rec.n_particles, status=rec.status,
+                rows=[{k: (_num(v) if k in ("reference", "measured", "error", "tolerance")
+                           else v) for k, v in r.as_dict().items()} for r in rec.rows],
+                curves=_curves_out(rec.measured.get("curves", {})),
+                reference_curves=_curves_out(rec.reference.get("curves", {})))
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(data, indent=1) + "\n")
+    return path
+
+
+def _nan(v):
+    return math.nan if v is None else float(v)
+
+
+def load(path: Path, deck: str | None = None) -> RunRecord | None:
+    """The saved run at ``path`` if it is still valid for the deck digest ``deck`` and the
+    present code (None: no file, an unreadable one, or out of date)."""
+    try:
+        data = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+    want = dict(deck=deck, **code_digests()) if deck is not None else None
+    if data.get("format") != FORMAT or (want is not None and data.get("digests") != want):
+        return None
+    rows = [Row(r["quantity"], _nan(r["reference"]), _nan(r["measured"]), _nan(r["error"]),
+                _nan(r["tolerance"]), bool(r["passed"]), r.get("error_kind", "rel"),
+                r.get("note", "")) for r in data["rows"]]
+    rec = RunRecord(data["case"], data["title"], data["variant"], int(data["resolution"]), rows,
+                    data["setup"], wall_time=_nan(data["wall_time"]), cycles=int(data["cycles"]),
+                    n_particles=int(data["n_particles"]), status=data["status"],
+                    measured=dict(curves=data.get("curves", {})),
+                    reference=dict(curves=data.get("reference_curves", {})),
+                    saved=data.get("saved", ""))
+    return rec
