@@ -5,8 +5,11 @@ from __future__ import annotations
 
 import ast
 import os
+import platform
 import re
 import signal
+import subprocess
+import sys
 import time
 import tracemalloc
 from pathlib import Path
@@ -133,3 +136,40 @@ def test_meminfo_is_read():
         pytest.skip("no /proc/meminfo")
     avail = resources.available_bytes()
     assert avail is not None and avail > 0
+
+
+_FRAGMENT = r"""
+import sys
+import numpy as np
+from radsph.resources import give_back_freed_arrays
+
+def rss_kb():
+    for line in open("/proc/self/status"):
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1])
+
+if sys.argv[1] == "fixed":
+    assert give_back_freed_arrays()
+# a freed mapped block raises glibc's own threshold (to 8 MB here); then blocks of 4 MB,
+# every other one freed: heap holes that stay resident unless each block is mapped apart
+big = np.ones(1 << 20)
+del big
+blocks = [np.ones(1 << 19) for _ in range(60)]
+before = rss_kb()
+del blocks[::2]
+print(before - rss_kb())
+"""
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists() or platform.libc_ver()[0] != "glibc",
+                    reason="glibc on Linux only")
+def test_freed_arrays_are_given_back_to_the_system(tmp_path):
+    """With the fixed mapping threshold (radsph.resources.give_back_freed_arrays, set by
+    every Simulation) freeing half of sixty 4 MB arrays returns their 120 MB at once."""
+    script = tmp_path / "fragment.py"
+    script.write_text(_FRAGMENT)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    out = subprocess.run([sys.executable, str(script), "fixed"], capture_output=True,
+                         text=True, env=env, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert int(out.stdout.split()[-1]) > 100_000      # kB given back

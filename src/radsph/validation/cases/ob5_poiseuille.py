@@ -50,6 +50,20 @@ of the wall rows that the uniform inlet velocity forces, kept by the parallel fl
 transverse noise of the inlet's entrance flow arrives with the core fluid (t = 0.225 s,
 rms w 0.01 -> 0.06 m/s); the wall row then goes to 0.39-0.46 and the final L2 is 0.081.
 An inlet density matched to the inlet pressure (+1,900 Pa) changes nothing (L2 0.080).
+
+Session 7: why the injected fluid must mix.  A uniform inlet with equal segments injects
+the same flux through every lattice row.  Steady 2-D flow keeps the flux between the wall
+and a streamline, so the fluid that enters below height zeta ends below z, with
+U zeta = int_0^z u dz, zeta = H (3 s^2 - 2 s^3), s = z / H.  The fluid of the first inlet
+row (0 to dx) therefore spreads over the first 3.4 dx of the developed flow, that of the
+middle rows over 0.67 dx each: the particles of a row cannot stay a row, they have to
+cross into the next ones, and that crossing is the transverse noise above.  Tried at
+H/dx = 10: inlet segments whose z edges are the inlet heights zeta(k dx) of the developed
+rows' edges (each segment injects the flux of one developed row, 0.28 dx wide at the walls
+and 1.48 dx in the middle, so the injected rows are 0.28 dx x 3.6 dx apart at the walls):
+the arrangement is then so anisotropic at the inlet that the pressure swings by 10-20 kPa
+(against 3 kPa across the channel) and the run stops at t = 0.70 s (ERROR 174, a null
+diameter after the Lneigh reduction).  Not kept.
 """
 
 from __future__ import annotations
