@@ -26,6 +26,15 @@ simulated front leads by a lag dT = 0.29-0.32 that builds up for T < 1.2 (during
 release of the experiment) and stays constant afterwards.  A hydrostatic initial density
 moves Z by +0.2 %, NY = 4 instead of 2 changes nothing (the slab is exactly 2-D), the
 Radioss default artificial viscosity (2, 1) -3 %.
+
+Session 7, the --long runs (a/dx = 40 and 80; 20 from the default set): Z at T = 1, 2, 3 =
+1.536 / 2.677 / 4.098 (20), 1.557 / 2.679 / 4.095 (40), 1.555 / 2.660 / 4.109 (80), so
+the front is converged in resolution to 1 %; the lag is dT = 0.306 / 0.312 / 0.308 and
+the front speed over Z = 1.47-4.13 is within 1.6 / 0.4 / 0.8 % of the experiment's.  The
+same run (80) leads the other experiments of the same column by as much: the lag is 0.27
+against Martin & Moyce's a = 1.125 in column and 0.32 against Koshizuka & Oka 1996 (both
+in data/experimental), Z being 8-22 % ahead for 1 < T <= 3.5 against all three.  The
+simulated release is instantaneous; a lag of 0.31 in T is 17 ms at a = 2.25 in.
 """
 
 from __future__ import annotations
