@@ -27,7 +27,8 @@ energy gained is the time step's, not the instability's cause), with a constant 
 (hexagonal) packing in x-z, which starts noisier at the walls and then goes unstable in
 the slab direction y.  Without gravity, at a uniform pressure of 9.81 kPa (EOS C0), the
 horizontal motion of the same lattice grows too (rms v_x 2.4e-4, 6.8e-4, 1.9e-3, 2.4e-2
-m/s at t = 0.99, 1.12, 1.24, 1.36 s).  It is the compressed particle arrangement's own instability in
+m/s at t = 0.99, 1.12, 1.24, 1.36 s).  Conservative smoothing (alpha_cs = 0.001 / 0.01)
+only delays it (max |v| = 0.33 / 0.098 m/s at t = 1.53 s, 0.36 without).  It is the compressed particle arrangement's own instability in
 this SPH (no density diffusion, no particle shifting), started where the pressure is
 highest.  Not fixed.
 """

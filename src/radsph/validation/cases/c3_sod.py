@@ -24,6 +24,13 @@ exact on any cloud; with it (and the viscous heating of the backend) N_L = 200 g
 p* = 0.3055, rho*L = 0.411 (-3.7 %, start-up heating at the contact), L1(rho) = 0.016.
 Order 0 (Shepard) does not help (N_L = 100: p* = 0.406).
 
+Session 7, the --long runs: the listing's energy error at t = 0.2 is +0.81 / +0.82 / +1.13 %
+at N_L = 200 / 400 / 800 (+2.66 / +2.44 / +2.43 % for OB-3c, built the same way): the
+the error does not fall with resolution.  Order 1's gradients are not antisymmetric, but
+with Order -1 the error is still +0.67 % at N_L = 200 (p* +29 %), so the correction is
+not its only source.  Neither does the shock's lead (+0.0069, +0.0045,
++0.0051 m) nor L1(rho) (0.0157, 0.0118, 0.0141).
+
 Resolution = number of left rows N_L = 0.5 / dx (the README's "400 left particles" is
 N_L = 400).  Reference: ``data/analytic/sod_exact_t0.2.csv``; star state p* = 0.30313,
 u* = 0.92745, rho*L = 0.42632, rho*R = 0.26557 (Toro Table 4.3), recomputed by
