@@ -45,6 +45,9 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--reuse", action="store_true",
                    help="take the runs saved in OUT/records that are still valid for the "
                         "present decks and code; run only the others")
+    v.add_argument("--res", default=None,
+                   help="run only these resolutions now (comma-separated, or 'none' to "
+                        "write the report of the saved runs only)")
 
     b = sub.add_parser("bench", help="run the benchmarks")
     b.add_argument("args", nargs=argparse.REMAINDER)

@@ -69,14 +69,15 @@ def test_plan_and_command(tmp_path, monkeypatch):
     assert [r for _, r in runner.plan(c3_sod, long=True)] == [200, 400, 800]
     seen = {}
 
-    def fake_validate(names, long, out, threads, reuse):
-        seen.update(names=names, long=long, out=out, reuse=reuse)
+    def fake_validate(names, long, out, threads, reuse, resolutions):
+        seen.update(names=names, long=long, out=out, reuse=reuse, resolutions=resolutions)
         return tmp_path / "report.md", [SimpleNamespace(passed=True)]
 
     monkeypatch.setattr(runner, "validate", fake_validate)
-    args = argparse.Namespace(cases=["OB-1"], long=True, out=None, reuse=True)
+    args = argparse.Namespace(cases=["OB-1"], long=True, out=None, reuse=True, res="20,40")
     assert runner.validate_command(args) == 0
-    assert seen == dict(names=["OB-1"], long=True, out="validation", reuse=True)
+    assert seen == dict(names=["OB-1"], long=True, out="validation", reuse=True,
+                        resolutions={20, 40})
 
 
 def test_saved_runs_are_reused_only_while_deck_and_code_are_unchanged(tmp_path, monkeypatch):
@@ -115,3 +116,17 @@ def test_code_digest_ignores_docstrings_and_comments(tmp_path):
     b.write_text('"""Other words."""\n\n\ndef f(x):  # note\n    return x + 1\n')
     c.write_text('def f(x):\n    return x + 2\n')
     assert _code_of(a) == _code_of(b) != _code_of(c)
+
+
+def test_resolutions_limit_the_runs_made_now(tmp_path):
+    """--res none runs nothing: the report lists the run as not run yet, or takes the
+    saved one with --reuse."""
+    run, calls = fake_solver()
+    quiet = dict(out=tmp_path, runner=run, progress=lambda s: None)
+    path, recs = runner.validate(["C-3"], resolutions=set(), **quiet)
+    assert not calls and not recs and "Not run yet (1): C-3 - 200" in path.read_text()
+    runner.validate(["C-3"], resolutions={200}, **quiet)
+    assert len(calls) == 1
+    path, recs = runner.validate(["C-3"], reuse=True, resolutions=set(), **quiet)
+    assert len(calls) == 1 and len(recs) == 1 and "Not run yet" not in path.read_text()
+    assert runner._resolutions("none") == set() and runner._resolutions("20, 30") == {20, 30}

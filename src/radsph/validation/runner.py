@@ -94,29 +94,36 @@ def convergence_quantity(records_modules: dict):
 
 
 def validate(names=(), long: bool = False, out: str | Path = "validation", threads=None,
-             runner=None, progress=print, reuse: bool = False) -> tuple[Path, list[RunRecord]]:
+             runner=None, progress=print, reuse: bool = False,
+             resolutions=None) -> tuple[Path, list[RunRecord]]:
     """Run the planned cases and write ``out/report.md`` (rewritten after every case, so
     that a long set interrupted keeps the report of what ran).  Every run is saved in
     ``out/records`` (records.py); with ``reuse`` a saved run that is still valid for its
-    deck and the present code is taken instead of running it again."""
+    deck and the present code is taken instead of running it again.  ``resolutions``
+    (a set, or None for all) limits the runs made now to those resolutions; the other
+    planned runs come from the saved ones (with ``reuse``) or are listed as not run, so an
+    empty set writes the report of the saved runs only."""
     out = Path(out)
     work = out / "work"
     mods = selected_cases(names)
     records: list[RunRecord] = []
     by_name = {m.NAME: m for m in mods}
-    planned = [(m, v, r) for m in mods for v, r in plan(m, long)]
+    missing: list[str] = []
     notes = ["Set: " + ("long (--long)" if long else "default (reduced)") + "; cases: "
              + ", ".join(m.NAME for m in mods) + ".",
              "Errors: rel = |m - r| / |r|, abs = |m - r|, norm = an error norm; "
              "'info' rows carry no tolerance."]
     path = out / "report.md"
-    for mod in mods:
+    for k, mod in enumerate(mods):
         recs = []
         for variant, res in plan(mod, long):
             rec = _reused(mod, res, variant, work, out) if reuse else None
             if rec is not None:
                 progress(f"validate {mod.NAME} {variant or ''} N={res}: saved run of "
                          f"{rec.saved} reused")
+            elif resolutions is not None and res not in resolutions:
+                missing.append(f"{mod.NAME} {variant or '-'} {res}")
+                continue
             else:
                 progress(f"validate {mod.NAME} {variant or ''} N={res} ...")
                 rec = run_case(mod, res, variant, work, threads=threads, runner=runner)
@@ -127,14 +134,15 @@ def validate(names=(), long: bool = False, out: str | Path = "validation", threa
                                 records_io.deck_digest(folder))
             recs.append(rec)
         records.extend(recs)
-        try:
-            plot_case(out / f"{mod.NAME}.png", f"{mod.NAME} {mod.TITLE}", recs)
-        except Exception as exc:  # a plot must not lose the report
-            progress(f"  plot failed: {exc}")
+        if recs:
+            try:
+                plot_case(out / f"{mod.NAME}.png", f"{mod.NAME} {mod.TITLE}", recs)
+            except Exception as exc:  # a plot must not lose the report
+                progress(f"  plot failed: {exc}")
         conv = convergence(records, convergence_quantity(by_name))
-        missing = [f"{m.NAME} {v or '-'} {r}" for m, v, r in planned[len(records):]]
-        extra = ([f"Not run yet ({len(missing)}): " + ", ".join(missing) + "."]
-                 if missing else [])
+        later = [f"{m.NAME} {v or '-'} {r}" for m in mods[k + 1:] for v, r in plan(m, long)]
+        todo = missing + later
+        extra = [f"Not run yet ({len(todo)}): " + ", ".join(todo) + "."] if todo else []
         reused = [r for r in records if r.saved]
         if reused:
             extra.append(f"{len(reused)} of {len(records)} runs are saved runs reused "
@@ -151,6 +159,16 @@ def _reused(mod, res: int, variant, work: Path, out: Path) -> RunRecord | None:
                            records_io.deck_digest(folder))
 
 
+def _resolutions(text: str | None):
+    """``--res 20,30`` -> {20, 30}; ``--res none`` -> set() (run nothing); None: all."""
+    if text is None:
+        return None
+    text = text.strip().lower()
+    if text in ("", "none"):
+        return set()
+    return {int(v) for v in text.split(",") if v.strip()}
+
+
 def _fmt_time(t: float) -> str:
     return "-" if not (t > 0) or math.isnan(t) else f"{t:.1f} s"
 
@@ -158,6 +176,7 @@ def _fmt_time(t: float) -> str:
 def validate_command(args) -> int:
     path, records = validate(getattr(args, "cases", ()) or (), long=bool(args.long),
                              out=args.out or "validation", threads=getattr(args, "threads", None),
-                             reuse=bool(getattr(args, "reuse", False)))
+                             reuse=bool(getattr(args, "reuse", False)),
+                             resolutions=_resolutions(getattr(args, "res", None)))
     print(f"report: {path}")
     return 0 if all(r.passed for r in records) else 1

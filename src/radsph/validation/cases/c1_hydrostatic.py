@@ -14,23 +14,23 @@ RMS(p - p_ref) / (rho0 g H) over the particles deeper than 2 h (< 1 %), max |v| 
 (< 1e-3), drift of the top layer from its exact position (< dx / 10).
 
 Session 7, the --long runs: at H/dx = 20 the column is at rest (max |v| 1e-4 m/s, energy
-error 0.0 %) until t = 1.2 s, then a horizontal sliding of the second row above the floor
-(x = 0.3 m, z = 0.075 m) grows by about e^1.5 every 0.04 s (max |v| 0.0008, 0.0035,
-0.016, 0.069, 0.23 m/s at t = 1.26, 1.30, 1.35, 1.39, 1.43 s) and spreads through the
-column: max |v| = 0.12 sqrt(g H) and rms(p - p_ref) = 7.6 % at the end, against 6.7e-5 and
-0.2 % at H/dx = 10 (the growth rate, some 37 per second, is of the order of
-sqrt(p / rho) / dx = 63 per second at the floor: a coarser lattice would grow more slowly,
-which may be why H/dx = 10 stays at rest to the end).  The same onset with a time step 0.3 times the Radioss one
-(/DT/SPHCEL 0.3; the energy error at the end then falls from 12.9 % to 2.9 %, so the
-energy gained is the time step's, not the instability's cause), with a constant h
-(h_1D = 2), with four particles across the slab instead of two, and with a staggered
-(hexagonal) packing in x-z, which starts noisier at the walls and then goes unstable in
-the slab direction y.  Without gravity, at a uniform pressure of 9.81 kPa (EOS C0), the
-horizontal motion of the same lattice grows too (rms v_x 2.4e-4, 6.8e-4, 1.9e-3, 2.4e-2
-m/s at t = 0.99, 1.12, 1.24, 1.36 s).  Conservative smoothing (alpha_cs = 0.001 / 0.01)
-only delays it (max |v| = 0.33 / 0.098 m/s at t = 1.53 s, 0.36 without).  It is the compressed particle arrangement's own instability in
-this SPH (no density diffusion, no particle shifting), started where the pressure is
-highest.  Not fixed.
+error 0.0 %) until t = 1.2 s, then a horizontal sliding of the second row above the floor (x
+= 0.3 m, z = 0.075 m) grows by about e^1.5 every 0.04 s (max |v| 0.0008, 0.0035, 0.016,
+0.069, 0.23 m/s at t = 1.26, 1.30, 1.35, 1.39, 1.43 s) and spreads through the column: max
+|v| = 0.12 sqrt(g H) and rms(p - p_ref) = 7.6 % at the end, against 6.7e-5 and 0.2 % at H/dx
+= 10 (the growth rate, some 37 per second, is of the order of sqrt(p / rho) / dx = 63 per
+second at the floor: a coarser lattice would grow more slowly, which may be why H/dx = 10
+stays at rest to the end). The same onset with a time step 0.3 times the Radioss one
+(/DT/SPHCEL 0.3; the energy error at the end then falls from 12.9 % to 2.9 %, so the energy
+gained is the time step's, not the instability's cause), with a constant h (h_1D = 2), with
+four particles across the slab instead of two, and with a staggered (hexagonal) packing in
+x-z, which starts noisier at the walls and then goes unstable in the slab direction y.
+Without gravity, at a uniform pressure of 9.81 kPa (EOS C0), the horizontal motion of the
+same lattice grows too (rms v_x 2.4e-4, 6.8e-4, 1.9e-3, 2.4e-2 m/s at t = 0.99, 1.12, 1.24,
+1.36 s). Conservative smoothing (alpha_cs = 0.001 / 0.01) only delays it (max |v| = 0.33 /
+0.098 m/s at t = 1.53 s, 0.36 without). It is the compressed particle arrangement's own
+instability in this SPH (no density diffusion, no particle shifting), started where the
+pressure is highest. Not fixed.
 """
 
 from __future__ import annotations
