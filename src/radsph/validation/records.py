@@ -6,7 +6,8 @@ saved run is reused only when nothing that could change its numbers has changed:
 
 * ``deck``: the SHA-256 of the deck files the case generator writes now;
 * ``solver``: the SHA-256 of the code of the solver (every module of ``radsph`` outside
-  ``radsph.validation``), with the NumPy and Numba versions;
+  ``radsph.validation``, but the command line ``radsph.cli``, which the runner does not
+  go through: it calls ``radsph.run``), with the NumPy and Numba versions;
 * ``measure``: the same for the modules that measure and compare (the case modules,
   ``metrics``, ``references``).
 
@@ -65,7 +66,7 @@ def code_digests() -> dict:
 
     root = Path(radsph.__file__).resolve().parent
     val = root / "validation"
-    solver = [p for p in root.rglob("*.py") if val not in p.parents]
+    solver = [p for p in root.rglob("*.py") if val not in p.parents and p.name != "cli.py"]
     measure = sorted((val / "cases").glob("*.py")) + [val / "metrics.py", val / "references.py"]
     versions = f"numpy {np.__version__}; numba {numba.__version__}"
     return dict(solver=_digest_of(solver, root, versions), measure=_digest_of(measure, root))
