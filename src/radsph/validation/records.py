@@ -85,7 +85,9 @@ def record_path(folder: Path, case: str, variant, resolution: int) -> Path:
     return Path(folder) / f"{case}_{variant or 'base'}_{resolution}.json"
 
 
-def _thin(values, n: int):
+def _thin(values):
+    """At most ``CURVE_POINTS`` evenly spaced entries of an array (x and y of a curve have
+    the same length, so they keep the same entries)."""
     a = np.asarray(values)
     if a.ndim == 0 or a.shape[0] <= CURVE_POINTS:
         return a
@@ -95,8 +97,7 @@ def _thin(values, n: int):
 def _curves_out(curves: dict) -> dict:
     out = {}
     for name, c in (curves or {}).items():
-        n = len(np.asarray(c.get("x", [])))
-        out[name] = {k: (_thin(v, n).tolist() if isinstance(v, (list, np.ndarray)) else v)
+        out[name] = {k: (_thin(v).tolist() if isinstance(v, (list, np.ndarray)) else v)
                      for k, v in c.items()}
     return out
 
@@ -127,15 +128,14 @@ def _nan(v):
     return math.nan if v is None else float(v)
 
 
-def load(path: Path, deck: str | None = None) -> RunRecord | None:
+def load(path: Path, deck: str) -> RunRecord | None:
     """The saved run at ``path`` if it is still valid for the deck digest ``deck`` and the
     present code (None: no file, an unreadable one, or out of date)."""
     try:
         data = json.loads(Path(path).read_text())
     except (OSError, ValueError):
         return None
-    want = dict(deck=deck, **code_digests()) if deck is not None else None
-    if data.get("format") != FORMAT or (want is not None and data.get("digests") != want):
+    if data.get("format") != FORMAT or data.get("digests") != dict(deck=deck, **code_digests()):
         return None
     rows = [Row(r["quantity"], _nan(r["reference"]), _nan(r["measured"]), _nan(r["error"]),
                 _nan(r["tolerance"]), bool(r["passed"]), r.get("error_kind", "rel"),
