@@ -102,10 +102,21 @@ def test_saved_runs_are_reused_only_while_deck_and_code_are_unchanged(tmp_path, 
     monkeypatch.undo()
     runner.validate(["C-3"], **quiet)
     assert len(calls) == 3
-    digests = dict(records.code_digests())
-    monkeypatch.setattr(records, "code_digests", lambda: dict(digests, solver="changed"))
+    digests = dict(records.code_digests("c3_sod.py"))
+    monkeypatch.setattr(records, "code_digests", lambda case: dict(digests, solver="changed"))
     runner.validate(["C-3"], reuse=True, **quiet)
     assert len(calls) == 4
+
+
+def test_measure_digest_is_the_case_own_module_and_the_shared_ones():
+    """Editing one case module leaves the other cases' saved runs valid; the shared case
+    helpers, metrics and references are in every case's digest."""
+    from radsph.validation import records
+
+    a = records.code_digests("c1_hydrostatic.py")
+    b = records.code_digests("c3_sod.py")
+    assert a["solver"] == b["solver"] and a["measure"] != b["measure"]
+    assert records.case_module_of(c3_sod) == "c3_sod.py"
 
 
 def test_code_digest_ignores_docstrings_and_comments(tmp_path):

@@ -8,8 +8,9 @@ saved run is reused only when nothing that could change its numbers has changed:
 * ``solver``: the SHA-256 of the code of the solver (every module of ``radsph`` outside
   ``radsph.validation``, but the command line ``radsph.cli``, which the runner does not
   go through: it calls ``radsph.run``), with the NumPy and Numba versions;
-* ``measure``: the same for the modules that measure and compare (the case modules,
-  ``metrics``, ``references``).
+* ``measure``: the same for the modules that measure and compare: the run's own case
+  module, the shared ones (``cases/_*.py``), ``metrics`` and ``references``; editing one
+  case keeps the saved runs of the others valid.
 
 The code digests are taken from the syntax tree with the docstrings removed (comments are
 not in it), so editing documentation keeps the saved runs valid, and changing any
@@ -57,9 +58,10 @@ def _digest_of(files: list[Path], root: Path, extra: str = "") -> str:
     return h.hexdigest()
 
 
-@lru_cache(maxsize=1)
-def code_digests() -> dict:
-    """``{"solver": ..., "measure": ...}`` of the installed radsph package."""
+@lru_cache(maxsize=None)
+def code_digests(case_module: str) -> dict:
+    """``{"solver": ..., "measure": ...}`` of the installed radsph package for the case
+    module ``case_module`` (its file name in ``radsph/validation/cases``)."""
     import numba
 
     import radsph
@@ -67,9 +69,17 @@ def code_digests() -> dict:
     root = Path(radsph.__file__).resolve().parent
     val = root / "validation"
     solver = [p for p in root.rglob("*.py") if val not in p.parents and p.name != "cli.py"]
-    measure = sorted((val / "cases").glob("*.py")) + [val / "metrics.py", val / "references.py"]
+    cases = val / "cases"
+    measure = (sorted(cases.glob("_*.py")) + [cases / case_module, val / "metrics.py",
+                                              val / "references.py"])
     versions = f"numpy {np.__version__}; numba {numba.__version__}"
     return dict(solver=_digest_of(solver, root, versions), measure=_digest_of(measure, root))
+
+
+def case_module_of(mod) -> str:
+    """File name of a case module (``radsph.validation.cases.c1_hydrostatic`` ->
+    ``c1_hydrostatic.py``)."""
+    return mod.__name__.rsplit(".", 1)[-1] + ".py"
 
 
 def deck_digest(folder: Path) -> str:
@@ -107,10 +117,11 @@ def _num(v):
     return None if math.isnan(v) else v
 
 
-def save(rec: RunRecord, path: Path, deck: str) -> Path:
-    """Write one run (rows, set-up, performance, curves) with the digests it depends on."""
+def save(rec: RunRecord, path: Path, deck: str, case_module: str) -> Path:
+    """Write one run (rows, set-up, performance, curves) with the digests it depends on
+    (``case_module``: ``case_module_of`` the case)."""
     data = dict(format=FORMAT, saved=time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
-                digests=dict(deck=deck, **code_digests()),
+                digests=dict(deck=deck, **code_digests(case_module)),
                 case=rec.case, title=rec.title, variant=rec.variant, resolution=rec.resolution,
                 setup=rec.setup, wall_time=_num(rec.wall_time), cycles=rec.cycles,
                 n_particles=rec.n_particles, status=rec.status,
@@ -128,14 +139,16 @@ def _nan(v):
     return math.nan if v is None else float(v)
 
 
-def load(path: Path, deck: str) -> RunRecord | None:
+def load(path: Path, deck: str, case_module: str) -> RunRecord | None:
     """The saved run at ``path`` if it is still valid for the deck digest ``deck`` and the
-    present code (None: no file, an unreadable one, or out of date)."""
+    present code of the solver and of its case (None: no file, an unreadable one, or out
+    of date)."""
     try:
         data = json.loads(Path(path).read_text())
     except (OSError, ValueError):
         return None
-    if data.get("format") != FORMAT or data.get("digests") != dict(deck=deck, **code_digests()):
+    if data.get("format") != FORMAT or data.get("digests") != dict(deck=deck,
+                                                                   **code_digests(case_module)):
         return None
     rows = [Row(r["quantity"], _nan(r["reference"]), _nan(r["measured"]), _nan(r["error"]),
                 _nan(r["tolerance"]), bool(r["passed"]), r.get("error_kind", "rel"),

@@ -131,7 +131,7 @@ def validate(names=(), long: bool = False, out: str | Path = "validation", threa
                 folder = case_folder(work, mod, res, variant)
                 records_io.save(rec, records_io.record_path(out / "records", mod.NAME,
                                                             variant, res),
-                                records_io.deck_digest(folder))
+                                records_io.deck_digest(folder), records_io.case_module_of(mod))
             recs.append(rec)
         records.extend(recs)
         if recs:
@@ -156,7 +156,7 @@ def _reused(mod, res: int, variant, work: Path, out: Path) -> RunRecord | None:
     folder = case_folder(work, mod, res, variant)
     mod.write_deck(folder, res, variant)
     return records_io.load(records_io.record_path(out / "records", mod.NAME, variant, res),
-                           records_io.deck_digest(folder))
+                           records_io.deck_digest(folder), records_io.case_module_of(mod))
 
 
 def _resolutions(text: str | None):

@@ -13,24 +13,37 @@ Tait column of ``data/analytic/hydrostatic_column.csv`` by less than 1e-5 rho0 g
 RMS(p - p_ref) / (rho0 g H) over the particles deeper than 2 h (< 1 %), max |v| / sqrt(g H)
 (< 1e-3), drift of the top layer from its exact position (< dx / 10).
 
-Session 7, the --long runs: at H/dx = 20 the column is at rest (max |v| 1e-4 m/s, energy
-error 0.0 %) until t = 1.2 s, then a horizontal sliding of the second row above the floor (x
-= 0.3 m, z = 0.075 m) grows by about e^1.5 every 0.04 s (max |v| 0.0008, 0.0035, 0.016,
-0.069, 0.23 m/s at t = 1.26, 1.30, 1.35, 1.39, 1.43 s) and spreads through the column: max
-|v| = 0.12 sqrt(g H) and rms(p - p_ref) = 7.6 % at the end, against 6.7e-5 and 0.2 % at H/dx
-= 10 (the growth rate, some 37 per second, is of the order of sqrt(p / rho) / dx = 63 per
-second at the floor: a coarser lattice would grow more slowly, which may be why H/dx = 10
-stays at rest to the end). The same onset with a time step 0.3 times the Radioss one
-(/DT/SPHCEL 0.3; the energy error at the end then falls from 12.9 % to 2.9 %, so the energy
-gained is the time step's, not the instability's cause), with a constant h (h_1D = 2), with
-four particles across the slab instead of two, and with a staggered (hexagonal) packing in
-x-z, which starts noisier at the walls and then goes unstable in the slab direction y.
-Without gravity, at a uniform pressure of 9.81 kPa (EOS C0), the horizontal motion of the
-same lattice grows too (rms v_x 2.4e-4, 6.8e-4, 1.9e-3, 2.4e-2 m/s at t = 0.99, 1.12, 1.24,
-1.36 s). Conservative smoothing (alpha_cs = 0.001 / 0.01) only delays it (max |v| = 0.33 /
-0.098 m/s at t = 1.53 s, 0.36 without). It is the compressed particle arrangement's own
-instability in this SPH (no density diffusion, no particle shifting), started where the
-pressure is highest. Not fixed.
+Artificial viscosity: the Radioss defaults qa = 2, qb = 1 (``AV_SHOCK``), not the
+``AV_WATER`` (0.5, 0.1) of the flowing cases, because the lattice at rest is unstable
+under pressure and the linear viscosity slows its growth (below).  Session 7 ran this deck
+with (0.5, 0.1): at H/dx = 20 the column stayed at rest (max |v| 1e-4 m/s) until t = 1.2 s, then a
+horizontal sliding of the second row above the floor grew by about e^1.5 every 0.04 s
+(some 37 per second) and spread through the column (max |v| = 0.12 / 0.076 / 0.051
+sqrt(g H), rms(p - p_ref) = 7.6 / 6.7 / 4.4 % at H/dx = 20 / 40 / 80); the same with a
+time step 0.3 times Radioss's, a constant h, four particles across the slab, a staggered
+x-z packing, and without gravity at a uniform 9.81 kPa; alpha_cs = 0.01 only delayed it.
+
+Session 8, why (``radsph.validation.lattice_stability``, tests/validation): linearised
+about a lattice at rest, the pressure term of the force ``-V_i V_j (p_i + p_j) grad W``
+adds ``(2 V p / rho) sum_r Hess W(r) (1 - cos k.r)`` to the stiffness of a displacement
+wave k, and on the simple cubic lattice at the default h that sum has negative
+eigenvalues: at the floor's p / (rho c0^2) = 0.005 the fastest mode grows at
+sqrt(2.75e-3) c0 / dx = 46.5 per second for dx = 0.05 m (37 measured, with the small
+viscosity).  Every packing that mirror ghosts continue without a fault is unstable like
+this (simple cubic for every h/dx from 0.85 to 1.6, tetragonal, hexagonal in x-z stacked
+in y); the face-centred cubic packing is stable but its layers do not mirror into each
+other at a wall.  The linear viscosity damps the compressive part of such a mode (the
+switch |div v| / (|div v| + |rot v|) and mu = min(0, .) leave its shear alone), so it slows
+the growth without removing it, and the growth starts from round-off: with qb = 1 the
+column at H/dx = 20 stays at rest to the end, t = 1.6 s (max |v| 1.1e-4 sqrt(g H),
+rms(p - p_ref) 0.07 %; qb = 0.5 gives 4.8e-5 and 0.07 %), but at H/dx = 40 it goes at
+t = 1.3 s (max |v| 1.2e-4, 1.0e-3, 0.094 sqrt(g H) at t = 1.2, 1.3, 1.4 s), later than with
+qb = 0.1.  A face-centred cubic packing with its wall faults (the layer next to a plane
+sees its own pattern mirrored at 0.71 h) does not go unstable but moves from the start:
+max |v| 0.005 sqrt(g H) with four layers across the slab, 0.015 with two (rms(p - p_ref)
+2.5 %), at H/dx = 20 with qb = 1.  A damped settling (v reduced by e^(-60 t) up to
+t = 1 s, then free) does not help with qb = 0.1: the lattice rearranges while damped into a
+disordered packing that keeps moving (max |v| 0.06 sqrt(g H), rms 3.5-4.5 %).
 """
 
 from __future__ import annotations
@@ -39,7 +52,7 @@ import numpy as np
 
 from radsph.validation import metrics as mt
 from radsph.validation.cases._common import (
-    AV_WATER,
+    AV_SHOCK,
     NY,
     CaseBuilder,
     centres,
@@ -69,7 +82,7 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     dx = H / resolution
     h = h_of(dx)
     b = CaseBuilder(NAME, f"{TITLE}, H/dx = {resolution}", resolution, variant)
-    b.add_part(1, "water", RHO0 * dx**3, eos(), 0.0, AV_WATER)
+    b.add_part(1, "water", RHO0 * dx**3, eos(), 0.0, AV_SHOCK)
     xyz = grid(centres(0.0, 2 * resolution, dx), centres(0.0, NY, dx), centres(0.0, resolution,
                                                                                 dx))
     ids = b.add_particles(1, xyz)
@@ -81,7 +94,7 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     t_ramp = 20.0 * H / C0
     fct = b.add_function([0.0, t_ramp, 10 * tstop], [0.0, 1.0, 1.0], "gravity ramp")
     b.add_gravity(-G, "Z", b.add_gene_group(ids, "water"), fct)
-    dt = estimate_dt(h, C0, AV_WATER)
+    dt = estimate_dt(h, C0, AV_SHOCK)
     b.finish(float(tstop), dt_th=max(dt, tstop / 1000), dt_est=dt, dx=dx, h=h, c0=float(C0),
              H=H, g=G, t_ramp=t_ramp, z_top0=float(H - 0.5 * dx))
     return b

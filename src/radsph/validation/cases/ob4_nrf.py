@@ -41,6 +41,13 @@ it comes from the min-max limiter of the zone's velocity extrapolation
 at p_a = 0 and 0.0169 at 200 Pa, against 0.0137 and 0.0328 with it (the limiter keeps OB-8's
 sheet front from blowing up, so it stays).  The same sensitivity to the ambient pressure
 shows in OB-3b and OB-5.
+
+Session 8, Radioss' tensile-instability stress (/PROP/SPH Xi_Stab, radioss_sph_inout.md 2.9)
+on the water part: it removes the odd-even pattern but stiffens the water in tension and
+adds to the reflection.  lc/sigma = 0.1: 0.872 / 0.958 / 0.997 at sigma/dx = 40 with
+Xi_Stab = 0.1 / 0.2 / 0.3, and 0.987 / 0.983 at 10 / 20 with 0.2 (0.937 / 0.935 without);
+lc/sigma = 1 at 40: 0.365 / 0.405 / 0.425; lc/sigma = 10 and 100 at 40 change by less than
+0.002.  No value passes every resolution, so the report sets keep Xi_Stab = 0.
 """
 
 from __future__ import annotations
