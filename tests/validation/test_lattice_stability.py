@@ -62,3 +62,15 @@ def test_pressure_destabilises_the_cubic_lattice_and_not_the_fcc_one():
     lo = ls.worst_mode(ls.LATTICES["simple cubic"], ls.RADIOSS_DEFAULT_H, 0.001, nk=8)["lam"]
     hi = ls.worst_mode(ls.LATTICES["simple cubic"], ls.RADIOSS_DEFAULT_H, 0.004, nk=8)["lam"]
     assert hi / lo == pytest.approx(4.0, rel=0.02)
+
+
+def test_the_cubic_lattice_is_least_unstable_near_h_1_3_dx():
+    """The smoothing length the C-1 and OB-5 decks write for their cubic lattices: the
+    fastest growth at h = 1.3 dx is under a fifth of that at the default 1.12 dx, and the
+    neighbouring values 1.2 and 1.4 are worse."""
+    def rate(hdx):
+        return np.sqrt(-ls.worst_mode(ls.LATTICES["simple cubic"], hdx, 0.005, nk=12)["lam"])
+
+    r13 = rate(1.3)
+    assert r13 < 0.2 * rate(ls.RADIOSS_DEFAULT_H)
+    assert r13 < 0.5 * min(rate(1.2), rate(1.4))

@@ -13,9 +13,12 @@ Tait column of ``data/analytic/hydrostatic_column.csv`` by less than 1e-5 rho0 g
 RMS(p - p_ref) / (rho0 g H) over the particles deeper than 2 h (< 1 %), max |v| / sqrt(g H)
 (< 1e-3), drift of the top layer from its exact position (< dx / 10).
 
-Artificial viscosity: the Radioss defaults qa = 2, qb = 1 (``AV_SHOCK``), not the
-``AV_WATER`` (0.5, 0.1) of the flowing cases, because the lattice at rest is unstable
-under pressure and the linear viscosity slows its growth (below).  Session 7 ran this deck
+Smoothing length and artificial viscosity: h = 1.3 dx written in /PROP/SPH (``H_OVER_DX``;
+a blank field gives the Radioss default 1.12 dx) and the Radioss default viscosity qa = 2,
+qb = 1 (``AV_SHOCK``), not the ``AV_WATER`` (0.5, 0.1) of the flowing cases, because the
+cubic lattice at rest is unstable under pressure: h = 1.3 dx is where its fastest mode
+grows slowest (10 times slower than at 1.12 dx), and the linear viscosity damps what is
+left (below).  Session 7 ran this deck
 with (0.5, 0.1): at H/dx = 20 the column stayed at rest (max |v| 1e-4 m/s) until t = 1.2 s, then a
 horizontal sliding of the second row above the floor grew by about e^1.5 every 0.04 s
 (some 37 per second) and spread through the column (max |v| = 0.12 / 0.076 / 0.051
@@ -41,7 +44,11 @@ t = 1.3 s (max |v| 1.2e-4, 1.0e-3, 0.094 sqrt(g H) at t = 1.2, 1.3, 1.4 s), late
 qb = 0.1.  A face-centred cubic packing with its wall faults (the layer next to a plane
 sees its own pattern mirrored at 0.71 h) does not go unstable but moves from the start:
 max |v| 0.005 sqrt(g H) with four layers across the slab, 0.015 with two (rms(p - p_ref)
-2.5 %), at H/dx = 20 with qb = 1.  A damped settling (v reduced by e^(-60 t) up to
+2.5 %), at H/dx = 20 with qb = 1.  On the cubic lattice the growth is slowest near
+h = 1.3 dx (lambda = -2.5e-5 against -2.75e-3 at 1.12 dx and -9.6e-4 / -4.2e-4 at 1.2 /
+1.4 dx, 80 neighbours instead of 56): with h = 1.3 dx and qb = 1 the column at H/dx = 40
+stays at rest to t = 1.6 s (max |v| 8.3e-5 sqrt(g H), rms(p - p_ref) 0.11 %), and with
+qb = 0.1 at H/dx = 20 too (5.2e-5, 0.36 %).  A damped settling (v reduced by e^(-60 t) up to
 t = 1 s, then free) does not help with qb = 0.1: the lattice rearranges while damped into a
 disordered packing that keeps moving (max |v| 0.06 sqrt(g H), rms 3.5-4.5 %).
 """
@@ -70,6 +77,9 @@ EXACT = True
 CONVERGENCE = "rms(p - p_ref) / (rho g H)"
 RHO0, H, G = 1000.0, 1.0, 9.81
 C0 = 10.0 * np.sqrt(2 * G * H)
+# smoothing length over dx written in /PROP/SPH (None: blank, the Radioss default 1.12 dx);
+# 1.3: the least unstable h of the cubic lattice (module docstring)
+H_OVER_DX = 1.3
 TOLERANCE = {"rms(p - p_ref) / (rho g H)": 0.01, "max |v| / sqrt(g H)": 1e-3,
              "surface drift / dx": 0.1}
 
@@ -80,9 +90,9 @@ def eos():
 
 def build(resolution: int, variant=None) -> CaseBuilder:
     dx = H / resolution
-    h = h_of(dx)
+    h = H_OVER_DX * dx if H_OVER_DX else h_of(dx)
     b = CaseBuilder(NAME, f"{TITLE}, H/dx = {resolution}", resolution, variant)
-    b.add_part(1, "water", RHO0 * dx**3, eos(), 0.0, AV_SHOCK)
+    b.add_part(1, "water", RHO0 * dx**3, eos(), 0.0, AV_SHOCK, h=h if H_OVER_DX else 0.0)
     xyz = grid(centres(0.0, 2 * resolution, dx), centres(0.0, NY, dx), centres(0.0, resolution,
                                                                                 dx))
     ids = b.add_particles(1, xyz)

@@ -64,6 +64,15 @@ and 1.48 dx in the middle, so the injected rows are 0.28 dx x 3.6 dx apart at th
 the arrangement is then so anisotropic at the inlet that the pressure swings by 10-20 kPa
 (against 3 kPa across the channel) and the run stops at t = 0.70 s (ERROR 174, a null
 diameter after the Lneigh reduction).  Not kept.
+
+Session 8: h = 1.3 dx written in /PROP/SPH (``H_OVER_DX``; blank gave the Radioss default
+1.12 dx).  Under the channel's pressure (p / (rho c0^2) up to 0.009) the cubic lattice that
+the inlet injects is linearly unstable, some 200 growths per second at H/dx = 20 with the
+default h and ten times fewer at 1.3 dx, where that lattice is least unstable
+(radsph.validation.lattice_stability; C-1's docstring).  Profile L2: 0.0709 / 0.0576 /
+0.0364 at H/dx = 10 / 12 / 20 (0.077 / 0.078 / 0.071 at the default h): order 0.90 between
+12 and 20; u_c 1.417 / 1.433 / 1.461.  dp/dx gets worse: -2028 / -2959 / -3080 Pa/m
+(-15 / +23 / +28 %; -2443, +1.8 %, at 20 with the default h).
 """
 
 from __future__ import annotations
@@ -88,6 +97,9 @@ TITLE = "Poiseuille flow with inlet and outlet"
 # H / dx.  The README asks for 20, 40, 80; H/dx = 40 alone is about 6 h on the 2-core
 # machine, so --long runs 12 and 20, both on the 8 H channel (the order is read between them).
 RESOLUTIONS = {"default": (10,), "long": (12, 20)}
+# smoothing length over dx written in /PROP/SPH (None: blank, the Radioss default 1.12 dx);
+# 1.3: the least unstable h of the cubic lattice under pressure (session 8, docstring)
+H_OVER_DX = 1.3
 VARIANTS = {"default": (None,), "long": (None,)}
 EXACT = True
 CONVERGENCE = "profile L2 error"
@@ -107,14 +119,14 @@ def entrance_length() -> float:
 
 def build(resolution: int, variant=None) -> CaseBuilder:
     dx = H / resolution
-    h = h_of(dx)
+    h = H_OVER_DX * dx if H_OVER_DX else h_of(dx)
     nz = resolution
     long = resolution > RESOLUTIONS["default"][-1]
     L = (8.0 if long else 6.0) * H
     tstop = (3.0 if long else 2.0) * L / U
     mp = RHO0 * dx**3
     b = CaseBuilder(NAME, f"{TITLE}, H/dx = {resolution}", resolution, variant)
-    b.add_part(1, "water", mp, water_eos(RHO0, C0), NU, AV_WATER)
+    b.add_part(1, "water", mp, water_eos(RHO0, C0), NU, AV_WATER, h=h if H_OVER_DX else 0.0)
     fluid = b.add_particles(1, fluid_block(0.0, L + 2 * h, nz, dx))
     channel_walls(b, H, dx, "TIED")
     if START["inivel"]:
