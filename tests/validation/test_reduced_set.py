@@ -28,12 +28,12 @@ PLAN = [(m, v, r) for m in cases.all_cases() for v, r in runner.plan(m, long=Fal
 KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
     "OB-3-3c-200": {"p* plateau": "+3.7 % behind the supersonic inflow (issue 3)"},
     "OB-5-base-10": {
-        "profile L2 error": "0.071 with h = 1.3 dx (0.076 at the default h, 0.18 with "
-                            "Radioss' nested gradient); tolerance stated for H/dx = 40, "
-                            "order 0.9 from 12 to 20 (issue 7)",
-        "dp/dx": "-15 % (+28 % at the default h; acoustic standing wave in the window, "
-                 "wall slip; issue 7)",
-        "mass rate outlet": "0.2 % to 0.7 % high with rounding-level changes of the solver: "
+        "profile L2 error": "0.065-0.071 with h = 1.3 dx (0.076 at the default h, 0.18 "
+                            "with Radioss' nested gradient); tolerance stated for H/dx = "
+                            "40, order 0.9 from 12 to 20 (issue 7)",
+        "dp/dx": "-15 % to +26 % between decks that differ by rounding (+28 % at the "
+                 "default h; acoustic standing wave in the window; issue 7)",
+        "mass rate outlet": "0.2 % to 0.7 % off with rounding-level changes of the solver: "
                             "the outlet rate swings between 1.96 and 2.10 over 0.2 s windows "
                             "while the inlet gives 1.993-1.998, so its mean over the 0.6 s "
                             "window of the default run is not resolved to 0.5 % (issue 7)"},
