@@ -48,8 +48,10 @@ max |v| 0.005 sqrt(g H) with four layers across the slab, 0.015 with two (rms(p 
 h = 1.3 dx (lambda = -2.5e-5 against -2.75e-3 at 1.12 dx and -9.6e-4 / -4.2e-4 at 1.2 /
 1.4 dx, 80 neighbours instead of 56): with h = 1.3 dx and qb = 1 the column at H/dx = 40
 stays at rest to t = 1.6 s (max |v| 8.3e-5 sqrt(g H), rms(p - p_ref) 0.11 %), and with
-qb = 0.1 at H/dx = 20 too (5.2e-5, 0.36 %).  A damped settling (v reduced by e^(-60 t) up to
-t = 1 s, then free) does not help with qb = 0.1: the lattice rearranges while damped into a
+qb = 0.1 at H/dx = 20 too (5.2e-5, 0.36 %).  The long runs of this deck pass every row
+at H/dx = 20 / 40 / 80 (rms 0.04 / 0.10 / 0.22 %, max |v| 2.9e-5 / 2.1e-5 / 1.3e-5).
+A damped settling (v reduced by e^(-60 t) up to t = 1 s, then free) does not help with
+qb = 0.1: the lattice rearranges while damped into a
 disordered packing that keeps moving (max |v| 0.06 sqrt(g H), rms 3.5-4.5 %).
 """
 
