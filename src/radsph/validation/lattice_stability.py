@@ -35,6 +35,8 @@ import math
 
 import numpy as np
 
+from radsph.physics.kernel import dw_over_r_numpy
+
 # primitive vectors of the lattices compared (rows; any scale, normalised to V = 1)
 LATTICES = {
     "simple cubic": np.eye(3),
@@ -47,13 +49,13 @@ RADIOSS_DEFAULT_H = 2.0 ** (1.0 / 6.0)   # h / V^(1/3) of h = (sqrt(2) m / rho)^
 
 
 def kernel_derivatives(r: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
-    """``(W'(r), W''(r))`` of the cubic B-spline of radioss_sph_inout.md 2.5 (support 2h,
-    3-D normalisation 1/(pi h^3)) [L^-4, L^-5]."""
-    q = np.asarray(r, float) / h
-    d1 = np.where(q < 1.0, -3.0 * q + 2.25 * q * q,
-                  np.where(q < 2.0, -0.75 * (2.0 - q) ** 2, 0.0))
+    """``(W'(r), W''(r))`` of the solver's cubic B-spline (radioss_sph_inout.md 2.5,
+    support 2h) [L^-4, L^-5]: W' from ``radsph.physics.kernel``, and
+    ``W'' = (-3 + 4.5 q) / (pi h^5)`` for q < 1, ``1.5 (2 - q) / (pi h^5)`` for q < 2."""
+    r = np.asarray(r, float)
+    q = r / h
     d2 = np.where(q < 1.0, -3.0 + 4.5 * q, np.where(q < 2.0, 1.5 * (2.0 - q), 0.0))
-    return d1 / (math.pi * h**4), d2 / (math.pi * h**5)
+    return r * dw_over_r_numpy(r, h), d2 / (math.pi * h**5)
 
 
 def lattice_sums(primitive: np.ndarray, h: float, k: np.ndarray

@@ -58,10 +58,10 @@ def _digest_of(files: list[Path], root: Path, extra: str = "") -> str:
     return h.hexdigest()
 
 
-@lru_cache(maxsize=None)
-def code_digests(case_module: str) -> dict:
-    """``{"solver": ..., "measure": ...}`` of the installed radsph package for the case
-    module ``case_module`` (its file name in ``radsph/validation/cases``)."""
+@lru_cache(maxsize=1)
+def _solver_digest() -> str:
+    """Digest of the solver's code (every module of radsph outside radsph.validation but
+    radsph.cli) with the NumPy and Numba versions; the same for every case."""
     import numba
 
     import radsph
@@ -69,11 +69,22 @@ def code_digests(case_module: str) -> dict:
     root = Path(radsph.__file__).resolve().parent
     val = root / "validation"
     solver = [p for p in root.rglob("*.py") if val not in p.parents and p.name != "cli.py"]
+    versions = f"numpy {np.__version__}; numba {numba.__version__}"
+    return _digest_of(solver, root, versions)
+
+
+@lru_cache(maxsize=None)
+def code_digests(case_module: str) -> dict:
+    """``{"solver": ..., "measure": ...}`` of the installed radsph package for the case
+    module ``case_module`` (its file name in ``radsph/validation/cases``)."""
+    import radsph
+
+    root = Path(radsph.__file__).resolve().parent
+    val = root / "validation"
     cases = val / "cases"
     measure = (sorted(cases.glob("_*.py")) + [cases / case_module, val / "metrics.py",
                                               val / "references.py"])
-    versions = f"numpy {np.__version__}; numba {numba.__version__}"
-    return dict(solver=_digest_of(solver, root, versions), measure=_digest_of(measure, root))
+    return dict(solver=_solver_digest(), measure=_digest_of(measure, root))
 
 
 def case_module_of(mod) -> str:

@@ -18,13 +18,13 @@ a blank field gives the Radioss default 1.12 dx) and the Radioss default viscosi
 qb = 1 (``AV_SHOCK``), not the ``AV_WATER`` (0.5, 0.1) of the flowing cases, because the
 cubic lattice at rest is unstable under pressure: h = 1.3 dx is where its fastest mode
 grows slowest (10 times slower than at 1.12 dx), and the linear viscosity damps what is
-left (below).  Session 7 ran this deck
-with (0.5, 0.1): at H/dx = 20 the column stayed at rest (max |v| 1e-4 m/s) until t = 1.2 s, then a
-horizontal sliding of the second row above the floor grew by about e^1.5 every 0.04 s
-(some 37 per second) and spread through the column (max |v| = 0.12 / 0.076 / 0.051
-sqrt(g H), rms(p - p_ref) = 7.6 / 6.7 / 4.4 % at H/dx = 20 / 40 / 80); the same with a
-time step 0.3 times Radioss's, a constant h, four particles across the slab, a staggered
-x-z packing, and without gravity at a uniform 9.81 kPa; alpha_cs = 0.01 only delayed it.
+left (below).  Session 7 ran this deck with (0.5, 0.1): at H/dx = 20 the column stayed at
+rest (max |v| 1e-4 m/s) until t = 1.2 s, then a horizontal sliding of the second row
+above the floor grew by about e^1.5 every 0.04 s (some 37 per second) and spread through
+the column (max |v| = 0.12 / 0.076 / 0.051 sqrt(g H), rms(p - p_ref) = 7.6 / 6.7 / 4.4 %
+at H/dx = 20 / 40 / 80); the same with a time step 0.3 times Radioss's, a constant h,
+four particles across the slab, a staggered x-z packing, and without gravity at a uniform
+9.81 kPa; alpha_cs = 0.01 only delayed it.
 
 Session 8, why (``radsph.validation.lattice_stability``, tests/validation): linearised
 about a lattice at rest, the pressure term of the force ``-V_i V_j (p_i + p_j) grad W``
@@ -51,8 +51,8 @@ stays at rest to t = 1.6 s (max |v| 8.3e-5 sqrt(g H), rms(p - p_ref) 0.11 %), an
 qb = 0.1 at H/dx = 20 too (5.2e-5, 0.36 %).  The long runs of this deck pass every row
 at H/dx = 20 / 40 / 80 (rms 0.04 / 0.10 / 0.22 %, max |v| 2.9e-5 / 2.1e-5 / 1.3e-5).
 A damped settling (v reduced by e^(-60 t) up to t = 1 s, then free) does not help with
-qb = 0.1: the lattice rearranges while damped into a
-disordered packing that keeps moving (max |v| 0.06 sqrt(g H), rms 3.5-4.5 %).
+qb = 0.1: the lattice rearranges while damped into a disordered packing that keeps moving
+(max |v| 0.06 sqrt(g H), rms 3.5-4.5 %).
 """
 
 from __future__ import annotations
