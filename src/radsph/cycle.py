@@ -157,6 +157,10 @@ class Simulation:
         self.energy = EnergyBalance()
         self.accounting = self.inout.accounting(self.state)
         self.work_loads = 0.0  # gravity, /IMPVEL, /RWALL work
+        # impulse of the fluid on each /SPHBCS plane, sum of F^n DT12 [M L T^-1], and the
+        # time it covers (the time histories give its mean force over each interval)
+        self.wall_impulse = np.zeros((self.planes.n, 3))
+        self.wall_impulse_time = 0.0
         eng = model.engine
         self.dtfac = eng.sph_DTFAC if eng.sph_DTFAC > 0 else (eng.DTFAC or 0.9)
         self.dtmin = eng.sph_DTMIN if eng.sph_DTMIN > 0 else eng.DTMIN
@@ -239,6 +243,8 @@ class Simulation:
             raise SolverStop(f"TIME STEP {dt2:.4g} LESS OR EQUAL DTMIN {self.dtmin:.4g}"
                              f" FOR SPH PARTICLE ID={self.dt_id}", t, self.cycle)
         dt12 = 0.5 * (dt1 + dt2)
+        self.wall_impulse += be.wall_force * dt12
+        self.wall_impulse_time += dt12
         be.conservative_smoothing(s, dt12)
         acceleration_from_force(s.a, s.mass, s.active)
         nodal_acceleration(nodes.a, nodes.mass, self.other_nodes)

@@ -17,6 +17,7 @@ from radsph.validation import metrics as mt
 from radsph.validation.cases import c1_hydrostatic, c2_dam_break, c3_sod
 from radsph.validation.cases._channel import column_walls
 from radsph.validation.cases._common import (
+    NY,
     CaseBuilder,
     centres,
     estimate_dt,
@@ -64,6 +65,23 @@ def test_hydrostatic_column_between_sphbcs_walls(tmp_path):
         checked += 1
     assert checked >= 6
     assert np.max(np.linalg.norm(f["v"], axis=1)) < 1e-2 * np.sqrt(9.81)
+    # the walls carry the column: the floor its weight, each end wall the thrust
+    # rho g Hc^2 W / 2 (time histories SPHBCS/<id>/F*, means over the second half of the
+    # run); the floor at 0.01 % here, an end wall at 0.3 % (the top layers)
+    plane = {p.title: p.sphbcs_id for p in result.model.sphbcs}
+    t = result.th["time"]
+    late = t[1:] > 0.5 * t[-1]
+    span = np.diff(t)[late]
+
+    def mean_force(title, comp):
+        col = np.asarray(result.th[f"SPHBCS/{plane[title]}/F{comp}"])[1:][late]
+        return float(np.sum(col * span) / np.sum(span))
+
+    weight = float(np.sum(result.state.mass[result.state.active == 1])) * 9.81
+    assert abs(mean_force("floor z=0", "Z") + weight) <= 5e-3 * weight
+    thrust = 1000.0 * 9.81 * ref["Hc"] ** 2 / 2 * (NY * dx)
+    assert abs(mean_force("wall x=0", "X") + thrust) <= 2e-2 * thrust
+    assert abs(mean_force("wall x=2H", "X") - thrust) <= 2e-2 * thrust
 
 
 # --------------------------------------------------------------------------- energy

@@ -173,3 +173,56 @@ def test_corner_of_three_planes_equals_the_full_cloud(order):
         b = _rows(full_st, name)[fr]
         scale = max(np.abs(b).max(), 1e-300)
         assert np.max(np.abs(a - b)) <= 1e-11 * scale, name
+
+
+def test_plane_reactions_give_edge_and_corner_images_their_normal_parts():
+    """A single-plane image hands its plane the whole force; an edge or corner image hands
+    each of its planes the component along that plane's normal."""
+    from radsph.physics.ghosts import plane_reactions
+
+    normals = np.array([[1.0, 0, 0], [0, 2.0, 0], [0, 0, 1.0]])   # plane 1 not unit
+    members = np.array([[0, -1, -1], [1, -1, -1], [0, 1, -1], [0, 1, 2]])
+    image_force = np.array([[1.0, 2.0, 3.0], [0.5, -4.0, 0.25], [10.0, 20.0, 30.0],
+                            [100.0, 200.0, 300.0]])
+    out = plane_reactions(image_force, members, normals)
+    assert np.allclose(out[0], [1.0 + 10.0 + 100.0, 2.0, 3.0])
+    assert np.allclose(out[1], [0.5, -4.0 + 20.0 + 200.0, 0.25])
+    assert np.allclose(out[2], [0.0, 0.0, 300.0])
+
+
+@pytest.mark.parametrize("order,xi_stab,tied", [(-1, 0.0, False), (0, 0.0, True),
+                                                (1, 0.0, False), (0, 0.2, False)])
+def test_wall_reactions_balance_the_forces_on_the_fluid(order, xi_stab, tied):
+    """The force of the fluid on the ghosts of every image (planes, edge, corner) is
+    minus the sum of the SPH forces on the particles, to rounding: pairs between particles
+    cancel, so the ghosts are all that push the fluid.  Both force kernels (the record path
+    of Order -1/0, the general one of Order 1 and Xi_Stab), SLIDE and TIED, with
+    artificial and Morris viscosity.  A ghost pair left out of the reaction, counted twice
+    or with another sign, breaks the balance."""
+    dx = 0.1
+    x = lattice(4, 4, 4, dx)
+    x += np.random.default_rng(7).uniform(-0.2 * dx, 0.2 * dx, x.shape)
+    planes = SymmetryPlanes(origin=np.zeros((3, 3)), normal=np.eye(3), tied=[tied] * 3,
+                            ilev=[1] * 3)
+    st = make_state(x, 1.3 * dx, dx=dx, order=order, qa=2.0, qb=1.0, nu=1e-2, xi_stab=xi_stab,
+                    eos=(0.0, 2.2e6, 0, 0, 0, 0, 0, 0, 0))
+    X, Y, Z = x.T
+    st.v[:] = np.stack([-0.3 * X + 0.5 * Y, -0.2 * Y + 0.1 * Z, -0.7 * Z + 0.3 * X], axis=1)
+    st.c[:] = 40.0
+    be = CpuBackend(st, None, planes)
+    be.resort(st)
+    be.classify(st)
+    be.update_ghosts(st)
+    be.correction(st)
+    be.density(st, 1e-4)
+    be.material(st, 1e-4)
+    st.sig[:, :3] -= 1e4 * (1.0 + X)[:, None]   # a pressure that varies, in tension nowhere
+    be.mirror_ghost_stress(st)
+    be.forces(st)
+    assert be.images.n == 7 and st.ghosts.n > 0
+    fluid = st.a[st.active == 1].sum(axis=0)
+    walls = be.image_force.sum(axis=0)
+    scale = np.abs(st.a).sum()
+    assert np.max(np.abs(walls + fluid)) <= 1e-12 * scale
+    # each plane is pushed outwards (-n) by the compressed fluid
+    assert np.all(np.einsum("kd,kd->k", be.wall_force, np.eye(3)) < 0.0)

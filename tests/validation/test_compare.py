@@ -247,6 +247,19 @@ def test_ob8_jet_compare():
     assert passes(rows), [r for r in rows if not r.passed]
     measured["rates"]["left"] *= 0.95
     assert not passes(ob8_jet.compare(measured, ref))
+    measured["rates"]["left"] /= 0.95
+    measured["force"] *= 1.03   # the plate reaction 3 % off
+    assert not passes(ob8_jet.compare(measured, ref))
+    measured["force"] = float("nan")   # no SPHBCS time history: a failed row
+    assert not passes(ob8_jet.compare(measured, ref))
+
+
+def test_ob8_interval_mean_weights_records_by_their_intervals():
+    """The SPHBCS force columns hold the mean over the interval ending at each record."""
+    t = np.array([0.0, 1.0, 3.0, 4.0])
+    f = np.array([99.0, 1.0, 2.0, 5.0])   # the t = 0 record covers no interval
+    assert ob8_jet.interval_mean(t, f, 0.0, 4.0) == pytest.approx((1 + 2 * 2 + 5) / 4)
+    assert ob8_jet.interval_mean(t, f, 1.0, 4.0) == pytest.approx((2 * 2 + 5) / 3)
 
 
 # ------------------------------------------------------------------------------------ C-1, C-2

@@ -43,12 +43,10 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
     "OB-8-OUT-c-10": {
-        "force per unit width [N/m]": "+30 % (+37 % before the re-sort change) over the "
-                                      "whole plate (21 frames over the last 10 b/V, b/dx "
-                                      "= 10) but +14 % over |x/b| <= 5: before the OUT-c "
-                                      "outlets the sheet slows and splashes, the plate "
-                                      "pressure rises to Cp 0.2-0.9 (validation/OB-8.png); "
-                                      "issue 7",
+        "force per unit width [N/m]": "+12.5 %, the plate reaction over the last 10 b/V "
+                                      "at b/dx = 10: before the OUT-c outlets the sheet "
+                                      "slows and splashes, water piles up on the plate "
+                                      "(validation/OB-8.png); issue 7",
         "stagnation Cp": "1.051 (0.940 before the re-sort test per neighbourhood, which "
                          "changes only the rounding; tolerance 0.95-1.05): at the limit "
                          "at b/dx = 10 (issue 7)",
@@ -58,11 +56,6 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                              "in 10 b/V at b/dx = 10 (issue 7)",
         "flux left outlet": "+2.35 % of Q/2 over the last 10 b/V (+1.7 % before the "
                             "re-sort change; see the right outlet; issue 7)"},
-    "OB-8-OUT-p-10": {
-        "force per unit width [N/m]": "+12.9 % (+11.5 % before the re-sort change; 21 "
-                                      "frames, b/dx = 10), from the "
-                                      "stagnation region; the Cp tolerance is stated for "
-                                      "b/dx >= 30 (issue 7)"},
     "C-3-base-200": {"rho*L plateau": "-3.9 %: start-up heating at the contact, no "
                                       "artificial conductivity (issue 3)"},
 }

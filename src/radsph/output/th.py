@@ -239,6 +239,35 @@ def _fmt(v: float) -> str:
                                               ("inf" if v > 0 else "-inf"))
 
 
+class WallForces:
+    """CSV columns ``SPHBCS/<id>/FX|FY|FZ``: the force of the fluid on each ``/SPHBCS``
+    plane [M L T^-2], the mean over the interval since the previous record (the impulse
+    ``sum F DT12`` over that interval divided by its time); the first record, before any
+    interval, gives the force of that cycle.  The force is the sum of the SPH pair forces
+    (pressure and stress, artificial and Morris viscosity, Xi_Stab) between the particles
+    and the plane's ghosts; ghosts across an edge or corner give each of their planes the
+    component along its normal (physics/ghosts.py, ``plane_reactions``)."""
+
+    def __init__(self, model):
+        self.ids = [int(p.sphbcs_id) for p in model.sphbcs]
+        self.columns = [f"SPHBCS/{i}/{c}" for i in self.ids for c in ("FX", "FY", "FZ")]
+        self._impulse = np.zeros((len(self.ids), 3))
+        self._time = 0.0
+
+    def values(self, sim) -> np.ndarray:
+        if not self.ids:
+            return np.zeros(0)
+        impulse = np.asarray(sim.wall_impulse, float)
+        span = float(sim.wall_impulse_time) - self._time
+        if span > 0.0:
+            force = (impulse - self._impulse) / span
+        else:
+            force = np.asarray(sim.backend.wall_force, float)
+        self._impulse = impulse.copy()
+        self._time = float(sim.wall_impulse_time)
+        return force.ravel()
+
+
 class THRecorder:
     """Collects the time histories; writes T01 and CSV, keeps the values in memory."""
 
@@ -256,6 +285,9 @@ class THRecorder:
         self.columns = ["time", *GLOBAL_NAMES]
         for r in self.requests:
             self.columns += r.columns()
+        # CSV only (T01 has no such group): the force of the fluid on each /SPHBCS plane
+        self.walls = WallForces(model)
+        self.columns += self.walls.columns
         self.t01 = T01Writer(t01_path, header)
         self.csv_path = str(csv_path)
         self._csv = open(self.csv_path, "w", encoding="ascii", newline="\n")
@@ -269,7 +301,8 @@ class THRecorder:
         glob = global_values(sim)
         groups = [r.values(sim) for r in self.requests]
         self.t01.write(t, glob, groups)
-        row = np.concatenate([[t], glob] + [v.ravel() for v in groups])
+        row = np.concatenate([[t], glob] + [v.ravel() for v in groups]
+                             + [self.walls.values(sim)])
         self.rows.append(row)
         if self._csv is not None:
             self._csv.write(",".join(_fmt(v) for v in row) + "\n")

@@ -47,6 +47,7 @@ from .neighbours import (
     need_resort_kernel,
     take_rows,
 )
+from .pairs import BLOCK
 from .smoothing import smoothing_kernel
 from .smoothing_length import h_update_kernel
 from .timestep import argmin_serial, dt_kernel
@@ -149,7 +150,10 @@ class CpuBackend:
       the artificial-viscosity power of the cycle in ``self.pvis``; with
       ``morris_viscosity`` (default True, a deviation from Radioss; False restores the
       nested-gradient operator) LAW6 rows with ``nu > 0`` get the Morris pair force
-      instead of the divergence of their deviatoric stress, its power in ``self.pmv``.
+      instead of the divergence of their deviatoric stress, its power in ``self.pmv``;
+      ``self.image_force`` (M, 3) the force of the fluid on each mirror image's ghosts
+      and ``self.wall_force`` (K, 3) on each /SPHBCS plane (the reactions; edge and corner
+      images give each plane the component along its normal).
     * ``smoothing_length(state, dt1)``: h update (raises ``SolverStop`` on ``h < 1e-20``).
     * ``conservative_smoothing(state, dt12)``: books the viscous work
       ``wfvis += pvis DT12`` and, with ``viscous_heating`` (default True, a deviation from
@@ -173,6 +177,9 @@ class CpuBackend:
         # the cycle each step (zero: plain mirror ghosts)
         self.body_force = np.zeros(3)
         self.has_tied = bool(np.any(self.planes.tied))
+        # force of the fluid on each /SPHBCS plane at the last force pass [M L T^-2]
+        self.wall_force = np.zeros((self.planes.n, 3))
+        self.image_force = np.zeros((0, 3))
         self._gv_slip = np.zeros((0, 3))
         # viscous heating: the artificial-viscosity work goes into EINT (a deviation from
         # Radioss, where QVIS = 0 keeps it out of the energy equation and only WFVIS books
@@ -568,11 +575,13 @@ class CpuBackend:
                                    self._sw, state.c, state.rho, state.mass, state.part,
                                    self.qa_tab, self.qb_tab, state.sig, g.sig, state.alpha,
                                    state.dalpha, g.dalpha, nu_tab, g.v, lay, rec)
+            wall = self._wall_sums(state)
             with numba.parallel_chunksize(BLOCK_CHUNK):
                 forces_records_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, rec, lay,
                                       float(self.qa_tab[0]), float(self.qb_tab[0]),
                                       state.active, max_neighbours(nb.nbr_start, nb.nbr_end),
-                                      state.a, self.pvis, self.pmv)
+                                      state.a, self.pvis, self.pmv, g.plane, wall)
+            self._wall_reactions(wall)
             return
         rstab = self._scratch("rstab", (state.n, 6))
         sstab = self._scratch("sstab", (state.n,))
@@ -584,14 +593,35 @@ class CpuBackend:
                 gh.ghost_stress(rstab, g.owner, g.plane, self.images.S, self._grstab)
         grstab = (self._grstab if self._grstab.shape[0] == g.n
                   else self._scratch("grstab_zero", (g.n, 6)))   # never written: zeros
-        with numba.parallel_chunksize(CHUNK):
+        wall = self._wall_sums(state)
+        with numba.parallel_chunksize(BLOCK_CHUNK):
             forces_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, state.x, state.v, g.x,
                           gv_kin, g.owner, state.h,
                           state.rho, state.mass, self._vol, self._sw, state.c, state.alpha,
                           state.dalpha, state.B, self._has_b, state.sig, g.dalpha, g.B, g.sig,
                           state.part, self.qa_tab, self.qb_tab, state.active, self.use_stab,
                           rstab, grstab, sstab, nu_tab, g.v, morris, state.a, self.pvis,
-                          self.pmv)
+                          self.pmv, g.plane, wall)
+        self._wall_reactions(wall)
+
+    def _wall_sums(self, state: ParticleState) -> np.ndarray:
+        """Zeroed per-block sums of the force of the fluid on each mirror image's ghosts
+        (the force kernels' ``wall``; no image when there is no ghost)."""
+        n_img = self.images.n if state.ghosts.n else 0
+        wall = self._scratch("wall_sums", ((state.n + BLOCK - 1) // BLOCK, n_img, 3))
+        wall.fill(0.0)
+        return wall
+
+    def _wall_reactions(self, wall: np.ndarray) -> None:
+        """``self.image_force`` (M, 3): the force of the fluid on the ghosts of each mirror
+        image, summed over the blocks in their order; ``self.wall_force`` (K, 3): the force
+        on each /SPHBCS plane [M L T^-2] (ghosts.plane_reactions)."""
+        image_force = self.image_force = wall.sum(axis=0)
+        if image_force.shape[0] == 0:
+            self.wall_force = np.zeros((self.planes.n, 3))
+        else:
+            self.wall_force = gh.plane_reactions(image_force, self.images.members,
+                                                 self.planes.normal)
 
     def smoothing_length(self, state: ParticleState, dt1: float) -> None:
         """h <- h (1 + div v DT1 k), h_1D = 3 bounds (2.11)."""

@@ -140,208 +140,318 @@ def stab_tensor_kernel(sig, active, part, xi_tab, dpnear, rstab, sstab):
         sstab[i] = xi / (w1 * w1 * w1 * w1)
 
 
+@njit(cache=True, inline="always")
+def row_stress(sig, i, spherical):
+    """Stress of row ``i`` as the force uses it (Voigt 6-tuple): its spherical part only
+    for a Morris LAW6 part (``spherical``)."""
+    s0, s1, s2, s3, s4, s5 = sig[i, 0], sig[i, 1], sig[i, 2], sig[i, 3], sig[i, 4], sig[i, 5]
+    if spherical:
+        s0 = (s0 + s1 + s2) / 3.0
+        return s0, s0, s0, 0.0, 0.0, 0.0
+    return s0, s1, s2, s3, s4, s5
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def morris_factor(mi, mj, mui, muj, rhoi, rhoj, dw, r2, hij):
+    """``K = m_i m_j (mu_i + mu_j)/(rho_i rho_j) (W'/r) r^2/(r^2 + 0.01 h_ij^2)`` [M T^-1]."""
+    return mi * mj * (mui + muj) / (rhoi * rhoj) * dw * r2 / (r2 + 0.01 * hij * hij)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def viscosity_factor(mu, qa, qb, cb, rhoi, rhoj, mi, mj):
+    """``-m_i m_j Pi / 2`` with ``Pi = (qa mu^2 - qb c_bar mu) 2/(rho_i + rho_j)``, ``mu``
+    the switched ``mu_ij`` (<= 0): the artificial viscous force is this times
+    ``G_i - G_j``."""
+    pi_ij = (qa * mu * mu - qb * cb * mu) * 2.0 / (rhoi + rhoj)
+    return -0.5 * mi * mj * pi_ij
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def general_gradients(g0, g1, g2, w, gm, dai0, dai1, dai2, aj, da, hb, bj):
+    """Corrected gradients of a pair (``g = grad_i W``, ``gm = alpha_i I + B_i``):
+    ``G_i = gm g + W grad alpha_i`` and ``G_j = W grad alpha_j - alpha_j g - B_j g`` (the
+    last term only where ``hb``, the neighbour's B not zero)."""
+    m00, m01, m02, m10, m11, m12, m20, m21, m22 = gm
+    gi0 = m00 * g0 + m01 * g1 + m02 * g2 + w * dai0
+    gi1 = m10 * g0 + m11 * g1 + m12 * g2 + w * dai1
+    gi2 = m20 * g0 + m21 * g1 + m22 * g2 + w * dai2
+    gj0 = w * da[0] - aj * g0
+    gj1 = w * da[1] - aj * g1
+    gj2 = w * da[2] - aj * g2
+    if hb != 0:
+        gj0 -= bj[0] * g0 + bj[1] * g1 + bj[2] * g2
+        gj1 -= bj[3] * g0 + bj[4] * g1 + bj[5] * g2
+        gj2 -= bj[6] * g0 + bj[7] * g1 + bj[8] * g2
+    return gi0, gi1, gi2, gj0, gj1, gj2
+
+
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
+def ghost_pairs_general(i, blk, n, nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass,
+                        vol, sw, c, alpha, dalpha, bmat, has_b, sig, gdalpha, gb, gsig, part,
+                        qa_tab, qb_tab, active, use_stab, rstab, grstab, sstab, nu_tab, gvm,
+                        use_morris, gimage, wall):
+    """``wall[blk, m] -= F_{i <- j'}`` for every ghost neighbour ``j'`` of row ``i``: the
+    pair terms of ``forces_kernel`` (stress, Morris, Xi_Stab, artificial viscosity) for one
+    pair at a time."""
+    s0, s1, s2, s3, s4, s5 = row_stress(sig, i, nu_tab[part[i]] > 0.0)
+    mui = rho[i] * nu_tab[part[i]]
+    al = alpha[i]
+    gm = gradient_matrix(al, bmat, i)
+    ia = shared_row(dalpha, i)
+    vi = vol[i]
+    for p in range(nbr_start[i], nbr_end[i]):
+        j = nbr[p]
+        if j < n:
+            continue
+        gg = j - n
+        o = gowner[gg]
+        if active[o] != 1:
+            continue
+        d0 = x[i, 0] - gx[gg, 0]
+        d1 = x[i, 1] - gx[gg, 1]
+        d2 = x[i, 2] - gx[gg, 2]
+        u0 = v[i, 0] - gv[gg, 0]
+        u1 = v[i, 1] - gv[gg, 1]
+        u2 = v[i, 2] - gv[gg, 2]
+        r2 = d0 * d0 + d1 * d1 + d2 * d2
+        hij = 0.5 * (h[i] + h[o])
+        w, dw = kernel_w_dw(np.sqrt(r2), hij)
+        gi0, gi1, gi2, gj0, gj1, gj2 = general_gradients(
+            dw * d0, dw * d1, dw * d2, w, gm, dalpha[ia, 0], dalpha[ia, 1], dalpha[ia, 2],
+            alpha[o], gdalpha[gg], has_b[o], gb[min(gg, gb.shape[0] - 1)])
+        vv = vi * vol[o]
+        sj = gsig[gg]
+        nuj = nu_tab[part[o]]
+        if nuj > 0.0:
+            sp = (sj[0] + sj[1] + sj[2]) / 3.0
+            c0 = sp * gj0
+            c1 = sp * gj1
+            c2 = sp * gj2
+        else:
+            c0 = sj[0] * gj0 + sj[3] * gj1 + sj[5] * gj2
+            c1 = sj[3] * gj0 + sj[1] * gj1 + sj[4] * gj2
+            c2 = sj[5] * gj0 + sj[4] * gj1 + sj[2] * gj2
+        f0 = vv * ((s0 * gi0 + s3 * gi1 + s5 * gi2) - c0)
+        f1 = vv * ((s3 * gi0 + s1 * gi1 + s4 * gi2) - c1)
+        f2 = vv * ((s5 * gi0 + s4 * gi1 + s2 * gi2) - c2)
+        if use_morris:
+            km = morris_factor(mass[i], mass[o], mui, rho[o] * nuj, rho[i], rho[o], dw, r2, hij)
+            f0 += km * (v[i, 0] - gvm[gg, 0])
+            f1 += km * (v[i, 1] - gvm[gg, 1])
+            f2 += km * (v[i, 2] - gvm[gg, 2])
+        if use_stab:
+            ss = 0.5 * (sstab[i] + sstab[o])
+            if ss > 0.0:
+                ww = w * hij * hij * hij
+                ww = ww * ww
+                k = vv * ww * ww * ss
+                ri = rstab[i]
+                rj = grstab[gg]
+                f0 += k * ((ri[0] * gi0 + ri[3] * gi1 + ri[5] * gi2)
+                           - (rj[0] * gj0 + rj[3] * gj1 + rj[5] * gj2))
+                f1 += k * ((ri[3] * gi0 + ri[1] * gi1 + ri[4] * gi2)
+                           - (rj[3] * gj0 + rj[1] * gj1 + rj[4] * gj2))
+                f2 += k * ((ri[5] * gi0 + ri[4] * gi1 + ri[2] * gi2)
+                           - (rj[5] * gj0 + rj[4] * gj1 + rj[2] * gj2))
+        mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
+        if mu < 0.0:
+            kv = viscosity_factor(mu * (0.5 * (sw[i] + sw[o])),
+                                  0.5 * (qa_tab[part[i]] + qa_tab[part[o]]),
+                                  0.5 * (qb_tab[part[i]] + qb_tab[part[o]]), 0.5 * (c[i] + c[o]),
+                                  rho[i], rho[o], mass[i], mass[o])
+            f0 += kv * (gi0 - gj0)
+            f1 += kv * (gi1 - gj1)
+            f2 += kv * (gi2 - gj2)
+        img = gimage[gg]
+        wall[blk, img, 0] -= f0
+        wall[blk, img, 1] -= f1
+        wall[blk, img, 2] -= f2
+
+
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c,
                   alpha, dalpha, bmat, has_b, sig, gdalpha, gb, gsig, part, qa_tab, qb_tab,
                   active, use_stab, rstab, grstab, sstab, nu_tab, gvm, use_morris, force,
-                  pvis, pmv):
+                  pvis, pmv, gimage, wall):
     """``sig_i`` and ``R_i`` are applied once to the sums of their gradients
     (``F_i = sig_i sum vv G_i - sum vv sig_j G_j``); ``has_b[j]`` = 1 when ``B_j`` is not
     zero (Order 1), so Order -1/0 neighbours skip the matrix product.
 
     ``nu_tab[part] > 0`` marks the LAW6 parts of the Morris viscosity: their stress enters
     with its spherical part only; ``gv`` are the ghost velocities of the artificial viscosity,
-    ``gvm`` those of the Morris term; ``pmv`` its power (<= 0)."""
+    ``gvm`` those of the Morris term; ``pmv`` its power (<= 0).  ``wall[blk, m]``: the
+    force of the rows of block ``blk`` (``BLOCK`` rows) on the ghosts of image ``m``
+    (``forces_records_kernel``), from a second loop over the row's ghosts that leaves the
+    sums of the first one as they were."""
     n = x.shape[0]
-    for i in prange(n):
-        force[i, 0] = 0.0
-        force[i, 1] = 0.0
-        force[i, 2] = 0.0
-        pvis[i] = 0.0
-        pmv[i] = 0.0
-        if active[i] != 1:
-            continue
-        # sums: sum vv G_i (t), sum vv sig_j G_j (q), stab sum k G_i (ts), sum k R_j G_j (qs),
-        # viscous force (fv)
-        t0 = 0.0
-        t1 = 0.0
-        t2 = 0.0
-        q0 = 0.0
-        q1 = 0.0
-        q2 = 0.0
-        ts0 = 0.0
-        ts1 = 0.0
-        ts2 = 0.0
-        qs0 = 0.0
-        qs1 = 0.0
-        qs2 = 0.0
-        fv0 = 0.0
-        fv1 = 0.0
-        fv2 = 0.0
-        pw = 0.0
-        fm0 = 0.0
-        fm1 = 0.0
-        fm2 = 0.0
-        pm = 0.0
-        mui = rho[i] * nu_tab[part[i]]
-        vi = vol[i]
-        al = alpha[i]
-        m00, m01, m02, m10, m11, m12, m20, m21, m22 = gradient_matrix(al, bmat, i)
-        ia = shared_row(dalpha, i)
-        dai0 = dalpha[ia, 0]
-        dai1 = dalpha[ia, 1]
-        dai2 = dalpha[ia, 2]
-        qai = qa_tab[part[i]]
-        qbi = qb_tab[part[i]]
-        swi = sw[i]
-        hi = h[i]
-        ci = c[i]
-        rhoi = rho[i]
-        mi = mass[i]
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2]
-        vi0 = v[i, 0]
-        vi1 = v[i, 1]
-        vi2 = v[i, 2]
-        ssi = sstab[i]
-        for p in range(nbr_start[i], nbr_end[i]):
-            j = nbr[p]
-            if j < n:
-                o = j
-                d0 = xi0 - x[j, 0]
-                d1 = xi1 - x[j, 1]
-                d2 = xi2 - x[j, 2]
-                u0 = vi0 - v[j, 0]
-                u1 = vi1 - v[j, 1]
-                u2 = vi2 - v[j, 2]
-                um0 = u0
-                um1 = u1
-                um2 = u2
-                da = dalpha[shared_row(dalpha, j)]
-                bj = bmat[shared_row(bmat, j)]
-                sj = sig[j]
-                rj = rstab[j]
-            else:
-                g = j - n
-                o = gowner[g]
-                d0 = xi0 - gx[g, 0]
-                d1 = xi1 - gx[g, 1]
-                d2 = xi2 - gx[g, 2]
-                u0 = vi0 - gv[g, 0]
-                u1 = vi1 - gv[g, 1]
-                u2 = vi2 - gv[g, 2]
-                um0 = vi0 - gvm[g, 0]
-                um1 = vi1 - gvm[g, 1]
-                um2 = vi2 - gvm[g, 2]
-                da = gdalpha[g]
-                bj = gb[min(g, gb.shape[0] - 1)]
-                sj = gsig[g]
-                rj = grstab[g]
-            if active[o] != 1:
+    n_img = wall.shape[1]
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
+            force[i, 0] = 0.0
+            force[i, 1] = 0.0
+            force[i, 2] = 0.0
+            pvis[i] = 0.0
+            pmv[i] = 0.0
+            if active[i] != 1:
                 continue
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            hij = 0.5 * (hi + h[o])
-            w, dw = kernel_w_dw(np.sqrt(r2), hij)
-            g0 = dw * d0
-            g1 = dw * d1
-            g2 = dw * d2
-            gi0 = m00 * g0 + m01 * g1 + m02 * g2 + w * dai0
-            gi1 = m10 * g0 + m11 * g1 + m12 * g2 + w * dai1
-            gi2 = m20 * g0 + m21 * g1 + m22 * g2 + w * dai2
-            aj = alpha[o]
-            gj0 = w * da[0] - aj * g0
-            gj1 = w * da[1] - aj * g1
-            gj2 = w * da[2] - aj * g2
-            if has_b[o] != 0:
-                gj0 -= bj[0] * g0 + bj[1] * g1 + bj[2] * g2
-                gj1 -= bj[3] * g0 + bj[4] * g1 + bj[5] * g2
-                gj2 -= bj[6] * g0 + bj[7] * g1 + bj[8] * g2
-            vv = vi * vol[o]
-            t0 += vv * gi0
-            t1 += vv * gi1
-            t2 += vv * gi2
-            nuj = nu_tab[part[o]]
-            if nuj > 0.0:   # Morris LAW6: spherical stress only
-                sp = (sj[0] + sj[1] + sj[2]) / 3.0
-                q0 += vv * (sp * gj0)
-                q1 += vv * (sp * gj1)
-                q2 += vv * (sp * gj2)
-            else:
-                q0 += vv * (sj[0] * gj0 + sj[3] * gj1 + sj[5] * gj2)
-                q1 += vv * (sj[3] * gj0 + sj[1] * gj1 + sj[4] * gj2)
-                q2 += vv * (sj[5] * gj0 + sj[4] * gj1 + sj[2] * gj2)
+            # sums: sum vv G_i (t), sum vv sig_j G_j (q), stab sum k G_i (ts), sum k R_j G_j (qs),
+            # viscous force (fv)
+            t0 = 0.0
+            t1 = 0.0
+            t2 = 0.0
+            q0 = 0.0
+            q1 = 0.0
+            q2 = 0.0
+            ts0 = 0.0
+            ts1 = 0.0
+            ts2 = 0.0
+            qs0 = 0.0
+            qs1 = 0.0
+            qs2 = 0.0
+            fv0 = 0.0
+            fv1 = 0.0
+            fv2 = 0.0
+            pw = 0.0
+            fm0 = 0.0
+            fm1 = 0.0
+            fm2 = 0.0
+            pm = 0.0
+            mui = rho[i] * nu_tab[part[i]]
+            vi = vol[i]
+            al = alpha[i]
+            gm = gradient_matrix(al, bmat, i)
+            ia = shared_row(dalpha, i)
+            dai0 = dalpha[ia, 0]
+            dai1 = dalpha[ia, 1]
+            dai2 = dalpha[ia, 2]
+            qai = qa_tab[part[i]]
+            qbi = qb_tab[part[i]]
+            swi = sw[i]
+            hi = h[i]
+            ci = c[i]
+            rhoi = rho[i]
+            mi = mass[i]
+            xi0 = x[i, 0]
+            xi1 = x[i, 1]
+            xi2 = x[i, 2]
+            vi0 = v[i, 0]
+            vi1 = v[i, 1]
+            vi2 = v[i, 2]
+            ssi = sstab[i]
+            for p in range(nbr_start[i], nbr_end[i]):
+                j = nbr[p]
+                if j < n:
+                    o = j
+                    d0 = xi0 - x[j, 0]
+                    d1 = xi1 - x[j, 1]
+                    d2 = xi2 - x[j, 2]
+                    u0 = vi0 - v[j, 0]
+                    u1 = vi1 - v[j, 1]
+                    u2 = vi2 - v[j, 2]
+                    um0 = u0
+                    um1 = u1
+                    um2 = u2
+                    da = dalpha[shared_row(dalpha, j)]
+                    bj = bmat[shared_row(bmat, j)]
+                    sj = sig[j]
+                    rj = rstab[j]
+                else:
+                    g = j - n
+                    o = gowner[g]
+                    d0 = xi0 - gx[g, 0]
+                    d1 = xi1 - gx[g, 1]
+                    d2 = xi2 - gx[g, 2]
+                    u0 = vi0 - gv[g, 0]
+                    u1 = vi1 - gv[g, 1]
+                    u2 = vi2 - gv[g, 2]
+                    um0 = vi0 - gvm[g, 0]
+                    um1 = vi1 - gvm[g, 1]
+                    um2 = vi2 - gvm[g, 2]
+                    da = gdalpha[g]
+                    bj = gb[min(g, gb.shape[0] - 1)]
+                    sj = gsig[g]
+                    rj = grstab[g]
+                if active[o] != 1:
+                    continue
+                r2 = d0 * d0 + d1 * d1 + d2 * d2
+                hij = 0.5 * (hi + h[o])
+                w, dw = kernel_w_dw(np.sqrt(r2), hij)
+                gi0, gi1, gi2, gj0, gj1, gj2 = general_gradients(
+                    dw * d0, dw * d1, dw * d2, w, gm, dai0, dai1, dai2, alpha[o], da, has_b[o], bj)
+                vv = vi * vol[o]
+                t0 += vv * gi0
+                t1 += vv * gi1
+                t2 += vv * gi2
+                nuj = nu_tab[part[o]]
+                if nuj > 0.0:   # Morris LAW6: spherical stress only
+                    sp = (sj[0] + sj[1] + sj[2]) / 3.0
+                    q0 += vv * (sp * gj0)
+                    q1 += vv * (sp * gj1)
+                    q2 += vv * (sp * gj2)
+                else:
+                    q0 += vv * (sj[0] * gj0 + sj[3] * gj1 + sj[5] * gj2)
+                    q1 += vv * (sj[3] * gj0 + sj[1] * gj1 + sj[4] * gj2)
+                    q2 += vv * (sj[5] * gj0 + sj[4] * gj1 + sj[2] * gj2)
+                if use_morris:
+                    km = morris_factor(mi, mass[o], mui, rho[o] * nuj, rhoi, rho[o], dw, r2, hij)
+                    fm0 += km * um0
+                    fm1 += km * um1
+                    fm2 += km * um2
+                    pm += 0.5 * km * (um0 * um0 + um1 * um1 + um2 * um2)
+                if use_stab:
+                    ss = 0.5 * (ssi + sstab[o])
+                    if ss > 0.0:
+                        ww = w * hij * hij * hij
+                        ww = ww * ww
+                        k = vv * ww * ww * ss
+                        ts0 += k * gi0
+                        ts1 += k * gi1
+                        ts2 += k * gi2
+                        qs0 += k * (rj[0] * gj0 + rj[3] * gj1 + rj[5] * gj2)
+                        qs1 += k * (rj[3] * gj0 + rj[1] * gj1 + rj[4] * gj2)
+                        qs2 += k * (rj[5] * gj0 + rj[4] * gj1 + rj[2] * gj2)
+                mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
+                if mu < 0.0:
+                    k = viscosity_factor(mu * (0.5 * (swi + sw[o])), 0.5 * (qai + qa_tab[part[o]]),
+                                         0.5 * (qbi + qb_tab[part[o]]), 0.5 * (ci + c[o]),
+                                         rhoi, rho[o], mi, mass[o])
+                    e0 = k * (gi0 - gj0)
+                    e1 = k * (gi1 - gj1)
+                    e2 = k * (gi2 - gj2)
+                    fv0 += e0
+                    fv1 += e1
+                    fv2 += e2
+                    pp = 0.5 * (e0 * u0 + e1 * u1 + e2 * u2)
+                    if pp < 0.0:
+                        pw += pp
+            if n_img > 0:
+                ghost_pairs_general(i, blk, n, nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h,
+                                    rho, mass, vol, sw, c, alpha, dalpha, bmat, has_b, sig,
+                                    gdalpha, gb, gsig, part, qa_tab, qb_tab, active, use_stab,
+                                    rstab, grstab, sstab, nu_tab, gvm, use_morris, gimage, wall)
+            s0, s1, s2, s3, s4, s5 = row_stress(sig, i, nu_tab[part[i]] > 0.0)
+            f0 = (s0 * t0 + s3 * t1 + s5 * t2) - q0 + fv0
+            f1 = (s3 * t0 + s1 * t1 + s4 * t2) - q1 + fv1
+            f2 = (s5 * t0 + s4 * t1 + s2 * t2) - q2 + fv2
             if use_morris:
-                km = (mi * mass[o] * (mui + rho[o] * nuj) / (rhoi * rho[o])
-                      * dw * r2 / (r2 + 0.01 * hij * hij))
-                fm0 += km * um0
-                fm1 += km * um1
-                fm2 += km * um2
-                pm += 0.5 * km * (um0 * um0 + um1 * um1 + um2 * um2)
+                f0 += fm0
+                f1 += fm1
+                f2 += fm2
             if use_stab:
-                ss = 0.5 * (ssi + sstab[o])
-                if ss > 0.0:
-                    ww = w * hij * hij * hij
-                    ww = ww * ww
-                    k = vv * ww * ww * ss
-                    ts0 += k * gi0
-                    ts1 += k * gi1
-                    ts2 += k * gi2
-                    qs0 += k * (rj[0] * gj0 + rj[3] * gj1 + rj[5] * gj2)
-                    qs1 += k * (rj[3] * gj0 + rj[1] * gj1 + rj[4] * gj2)
-                    qs2 += k * (rj[5] * gj0 + rj[4] * gj1 + rj[2] * gj2)
-            mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
-            if mu < 0.0:
-                mu *= 0.5 * (swi + sw[o])
-                qa = 0.5 * (qai + qa_tab[part[o]])
-                qb = 0.5 * (qbi + qb_tab[part[o]])
-                cb = 0.5 * (ci + c[o])
-                pi_ij = (qa * mu * mu - qb * cb * mu) * 2.0 / (rhoi + rho[o])
-                k = -0.5 * mi * mass[o] * pi_ij
-                e0 = k * (gi0 - gj0)
-                e1 = k * (gi1 - gj1)
-                e2 = k * (gi2 - gj2)
-                fv0 += e0
-                fv1 += e1
-                fv2 += e2
-                pp = 0.5 * (e0 * u0 + e1 * u1 + e2 * u2)
-                if pp < 0.0:
-                    pw += pp
-        s0 = sig[i, 0]
-        s1 = sig[i, 1]
-        s2 = sig[i, 2]
-        s3 = sig[i, 3]
-        s4 = sig[i, 4]
-        s5 = sig[i, 5]
-        if nu_tab[part[i]] > 0.0:
-            s0 = (s0 + s1 + s2) / 3.0
-            s1 = s0
-            s2 = s0
-            s3 = 0.0
-            s4 = 0.0
-            s5 = 0.0
-        f0 = (s0 * t0 + s3 * t1 + s5 * t2) - q0 + fv0
-        f1 = (s3 * t0 + s1 * t1 + s4 * t2) - q1 + fv1
-        f2 = (s5 * t0 + s4 * t1 + s2 * t2) - q2 + fv2
-        if use_morris:
-            f0 += fm0
-            f1 += fm1
-            f2 += fm2
-        if use_stab:
-            r0 = rstab[i, 0]
-            r1 = rstab[i, 1]
-            r2 = rstab[i, 2]
-            r3 = rstab[i, 3]
-            r4 = rstab[i, 4]
-            r5 = rstab[i, 5]
-            f0 += (r0 * ts0 + r3 * ts1 + r5 * ts2) - qs0
-            f1 += (r3 * ts0 + r1 * ts1 + r4 * ts2) - qs1
-            f2 += (r5 * ts0 + r4 * ts1 + r2 * ts2) - qs2
-        force[i, 0] = f0
-        force[i, 1] = f1
-        force[i, 2] = f2
-        pvis[i] = pw
-        pmv[i] = pm
+                r0 = rstab[i, 0]
+                r1 = rstab[i, 1]
+                r2 = rstab[i, 2]
+                r3 = rstab[i, 3]
+                r4 = rstab[i, 4]
+                r5 = rstab[i, 5]
+                f0 += (r0 * ts0 + r3 * ts1 + r5 * ts2) - qs0
+                f1 += (r3 * ts0 + r1 * ts1 + r4 * ts2) - qs1
+                f2 += (r5 * ts0 + r4 * ts1 + r2 * ts2) - qs2
+            force[i, 0] = f0
+            force[i, 1] = f1
+            force[i, 2] = f2
+            pvis[i] = pw
+            pmv[i] = pm
 
 
 # ----------------------------------------------------------------- gather-record fast path
@@ -459,9 +569,86 @@ def pack_force_records(x, v, gx, gv, gowner, h, vol, sw, c, rho, mass, part, qa_
             rec[j, o_c] = alpha[o]
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def buffered_gradients(buf, k, al, dai0, dai1, dai2, corrected):
+    """``buffered_pair`` of column ``k`` and the corrected gradients of the pair on the
+    record path (B = 0): ``G_i = alpha_i g + W grad alpha_i``, ``G_j = W grad alpha_j -
+    alpha_j g`` (``-g`` without Order 0)."""
+    d0, d1, d2, u0, u1, u2, hij, r2, w, dw = buffered_pair(buf, k)
+    g0 = dw * d0
+    g1 = dw * d1
+    g2 = dw * d2
+    gi0 = al * g0 + w * dai0
+    gi1 = al * g1 + w * dai1
+    gi2 = al * g2 + w * dai2
+    if corrected:
+        aj = buf[BUF_COR, k]
+        gj0 = w * buf[BUF_COR + 1, k] - aj * g0
+        gj1 = w * buf[BUF_COR + 2, k] - aj * g1
+        gj2 = w * buf[BUF_COR + 3, k] - aj * g2
+    else:
+        gj0 = -g0
+        gj1 = -g1
+        gj2 = -g2
+    return d0, d1, d2, u0, u1, u2, hij, r2, w, dw, gi0, gi1, gi2, gj0, gj1, gj2
+
+
+@njit(cache=True, inline="always")
+def first_ghost_column(jbuf, m, n):
+    """First column of the neighbour buffer that holds a ghost: a particle's neighbours are
+    gathered in ascending extended index, real rows (< n) first, then ghosts."""
+    k = m
+    while k > 0 and jbuf[k - 1] >= n:
+        k -= 1
+    return k
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def wall_pair_force(buf, k, row, uniform_q, isotropic, corrected, morris):
+    """Force ``F_{i <- j}`` of the neighbour in buffer column ``k`` on row ``i``: the terms
+    of ``forces_records_kernel`` for that one pair (stress, artificial viscosity, Morris),
+    ``sig_i V_i V_j G_i - V_i V_j sig_j G_j + F_v + K (v_i - v'_j)`` [M L T^-2].  ``row``
+    holds the row's ``alpha, grad alpha(3), V, f, c, rho, m, qa, qb, mu, sig(6)``."""
+    (al, dai0, dai1, dai2, voli, swi, ci, rhoi, mi, qai, qbi, mui,
+     s0, s1, s2, s3, s4, s5) = row
+    (d0, d1, d2, u0, u1, u2, hij, r2, w, dw, gi0, gi1, gi2, gj0, gj1,
+     gj2) = buffered_gradients(buf, k, al, dai0, dai1, dai2, corrected)
+    vv = voli * buf[7, k]
+    if isotropic:
+        sj = buf[BUF_SIG, k]
+        f0 = vv * (s0 * gi0 + s3 * gi1 + s5 * gi2 - sj * gj0)
+        f1 = vv * (s3 * gi0 + s1 * gi1 + s4 * gi2 - sj * gj1)
+        f2 = vv * (s5 * gi0 + s4 * gi1 + s2 * gi2 - sj * gj2)
+    else:
+        j0 = buf[BUF_SIG, k]
+        j1 = buf[BUF_SIG + 1, k]
+        j2 = buf[BUF_SIG + 2, k]
+        j3 = buf[BUF_SIG + 3, k]
+        j4 = buf[BUF_SIG + 4, k]
+        j5 = buf[BUF_SIG + 5, k]
+        f0 = vv * (s0 * gi0 + s3 * gi1 + s5 * gi2 - (j0 * gj0 + j3 * gj1 + j5 * gj2))
+        f1 = vv * (s3 * gi0 + s1 * gi1 + s4 * gi2 - (j3 * gj0 + j1 * gj1 + j4 * gj2))
+        f2 = vv * (s5 * gi0 + s4 * gi1 + s2 * gi2 - (j5 * gj0 + j4 * gj1 + j2 * gj2))
+    rr = r2 + 0.01 * hij * hij
+    mu = min(hij * (u0 * d0 + u1 * d1 + u2 * d2) / rr, 0.0) * 0.5 * (swi + buf[8, k])
+    qa = qai if uniform_q else 0.5 * (qai + buf[BUF_Q, k])
+    qb = qbi if uniform_q else 0.5 * (qbi + buf[BUF_Q + 1, k])
+    cb = 0.5 * (ci + buf[9, k])
+    kk = -0.5 * mi * buf[11, k] * (qa * mu * mu - qb * cb * mu) * 2.0 / (rhoi + buf[10, k])
+    f0 += kk * (gi0 - gj0)
+    f1 += kk * (gi1 - gj1)
+    f2 += kk * (gi2 - gj2)
+    if morris:
+        km = mi * buf[11, k] * (mui + buf[BUF_MU, k]) / (rhoi * buf[10, k]) * dw * r2 / rr
+        f0 += km * buf[BUF_VV, k]
+        f1 += km * buf[BUF_VV + 1, k]
+        f2 += km * buf[BUF_VV + 2, k]
+    return f0, f1, f2
+
+
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, nmax, force,
-                          pvis, pmv):
+                          pvis, pmv, gimage, wall):
     """``forces_kernel`` for B = 0 and no Xi_Stab, reading neighbours from ``rec``
     (``pack_force_records``, laid out by ``lay``); blocks and neighbour buffer: pairs.py.
     The viscous term is branch-free: ``mu = min(0, .)`` makes ``Pi = 0`` for separating
@@ -469,8 +656,13 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, n
     (module docstring) is added, its power in ``pmv``.  The layout says which fields the
     neighbours need: qa, qb (else ``qa0``, ``qb0`` for all parts), one spherical stress
     slot or six, alpha and grad alpha (some part with Order 0; else 1 and 0), the Morris
-    ghost velocity (else the record's v)."""
+    ghost velocity (else the record's v).
+
+    ``wall[blk, m]`` receives the force of the fluid rows of block ``blk`` on the ghosts of
+    image ``m`` (``gimage[g]``: the image of ghost ``g``), i.e. minus the pair forces
+    ``F_{i <- j'}`` of those ghosts (``wall_pair_force``); ``wall`` of zero images skips it."""
     n = force.shape[0]
+    n_img = wall.shape[1]
     o_q = lay[LAY_Q]
     o_s = lay[LAY_SIG]
     o_c = lay[LAY_COR]
@@ -529,6 +721,23 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, n
             dai0 = rec[i, o_c + 1] if corrected else 0.0
             dai1 = rec[i, o_c + 2] if corrected else 0.0
             dai2 = rec[i, o_c + 3] if corrected else 0.0
+            if n_img > 0:   # the ghosts' share, pair by pair, for the wall reactions
+                # (before the sums: their loop reuses buffer row 0)
+                ws0 = rec[i, o_s]
+                if isotropic:
+                    row = (al, dai0, dai1, dai2, voli, swi, ci, rhoi, mi, qai, qbi,
+                           rec[i, o_mu] if morris else 0.0, ws0, ws0, ws0, 0.0, 0.0, 0.0)
+                else:
+                    row = (al, dai0, dai1, dai2, voli, swi, ci, rhoi, mi, qai, qbi,
+                           rec[i, o_mu] if morris else 0.0, ws0, rec[i, o_s + 1],
+                           rec[i, o_s + 2], rec[i, o_s + 3], rec[i, o_s + 4], rec[i, o_s + 5])
+                for k in range(first_ghost_column(jbuf, m, n), m):
+                    p0, p1, p2 = wall_pair_force(buf, k, row, uniform_q, isotropic, corrected,
+                                                 morris)
+                    img = gimage[jbuf[k] - n]
+                    wall[blk, img, 0] -= p0
+                    wall[blk, img, 1] -= p1
+                    wall[blk, img, 2] -= p2
             t0 = 0.0
             t1 = 0.0
             t2 = 0.0
@@ -540,22 +749,8 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, n
             fv2 = 0.0
             pw = 0.0
             for k in range(m):
-                d0, d1, d2, u0, u1, u2, hij, r2, w, dw = buffered_pair(buf, k)
-                g0 = dw * d0
-                g1 = dw * d1
-                g2 = dw * d2
-                gi0 = al * g0 + w * dai0
-                gi1 = al * g1 + w * dai1
-                gi2 = al * g2 + w * dai2
-                if corrected:
-                    aj = buf[BUF_COR, k]
-                    gj0 = w * buf[BUF_COR + 1, k] - aj * g0
-                    gj1 = w * buf[BUF_COR + 2, k] - aj * g1
-                    gj2 = w * buf[BUF_COR + 3, k] - aj * g2
-                else:
-                    gj0 = -g0
-                    gj1 = -g1
-                    gj2 = -g2
+                (d0, d1, d2, u0, u1, u2, hij, r2, w, dw, gi0, gi1, gi2, gj0, gj1,
+                 gj2) = buffered_gradients(buf, k, al, dai0, dai1, dai2, corrected)
                 vv = voli * buf[7, k]
                 t0 += vv * gi0
                 t1 += vv * gi1

@@ -117,6 +117,23 @@ class Images:
         return int(self.members.shape[0])
 
 
+def plane_reactions(image_force: np.ndarray, members: np.ndarray,
+                    normals: np.ndarray) -> np.ndarray:
+    """Force of the fluid on each plane (K, 3) from the force on each image's ghosts
+    (M, 3): a single-plane image gives its plane the whole force; an edge or corner image
+    gives each of its planes the component along that plane's normal, ``(F.n_k) n_k``."""
+    out = np.zeros((normals.shape[0], 3))
+    for m in range(image_force.shape[0]):
+        ks = [int(k) for k in members[m] if k >= 0]
+        if len(ks) == 1:
+            out[ks[0]] += image_force[m]
+            continue
+        for k in ks:
+            nk = normals[k] / np.linalg.norm(normals[k])
+            out[k] += float(image_force[m] @ nk) * nk
+    return out
+
+
 def build_images(planes: SymmetryPlanes, parallel_tol: float = 1e-6) -> Images:
     """Single, edge and corner images of a set of planes (pairwise non-parallel only)."""
     kp = planes.n

@@ -79,7 +79,7 @@ def build(resolution: int, variant="OUT-c") -> CaseBuilder:
     b = CaseBuilder(NAME, f"{TITLE}, {variant}, b/dx = {resolution}", resolution, variant)
     b.add_part(1, "water", RHO0 * dx**3, water_eos(RHO0, C0), 0.0, AV_WATER, pmin=P_MIN)
     b.add_slab_planes(NY * dx)
-    b.add_plane((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), "SLIDE", "plate z=0")
+    plate = b.add_plane((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), "SLIDE", "plate z=0")
     dist = DIST_FACTOR * h
     fct_v = b.constant_function(V, tstop, "jet velocity")
     inlet = grid(centres(-0.5 * B, nb, dx), centres(0.0, NY, dx), [Z_IN])
@@ -102,7 +102,8 @@ def build(resolution: int, variant="OUT-c") -> CaseBuilder:
     n_steady = int((Z_IN * B + 2 * X * 0.5 * B) / dx**2 * NY)
     b.finish(tstop, dt_th=max(dt, tstop / 2000), dt_est=dt,
              anim_dt=10 * B / V / FRAMES_PER_WINDOW, n_max=n_steady, dx=dx, h=h, c0=C0,
-             b=B, V=V, X=X, t_avg=10 * B / V, width=NY * dx, outlets=dict(right=right, left=left))
+             b=B, V=V, X=X, t_avg=10 * B / V, width=NY * dx, outlets=dict(right=right, left=left),
+             plate=plate)
     return b
 
 
@@ -140,30 +141,53 @@ def measure(result, setup: dict) -> dict:
     out: dict = dict(curves={"Cp(x/b)": dict(x=xc[ok] / B, y=pm[ok] / q, xlabel="x / b",
                                              ylabel="Cp")}, n_frames=len(frames))
     out["xb"], out["cp"] = xc[ok] / B, pm[ok] / q
-    out["force"] = float(np.sum(pm[ok]) * dx)
+    out["force_p"] = float(np.sum(pm[ok]) * dx)
     inner = ok & (np.abs(xc) <= 5.0 * B)   # the exact Cp is below 1e-4 beyond 5 b
-    out["force_inner"] = float(np.sum(pm[inner]) * dx)
+    out["force_p_inner"] = float(np.sum(pm[inner]) * dx)
     out["cp_stag"] = float(np.mean(stag) / q) if stag else np.nan
     th = result.th
     t = mt.th_time(th)
+    fz = th.get(f"SPHBCS/{setup['plate']}/FZ") if th and "plate" in setup else None
+    # the plate's reaction: minus its z force, per unit width (NaN, a failed row, without
+    # the time history)
+    out["force"] = (-interval_mean(t, np.asarray(fz, float), t0, setup["tstop"])
+                    / setup["width"]) if fz is not None else float("nan")
     flows = mt.th_columns(th, "SPH_FLOW", setup["th"]["SPH_FLOW"], "FLOW")
     out["rates"] = {k: mt.slope(t, flows[int(i)], t0, setup["tstop"])
                     for k, i in setup["outlets"].items() if int(i) in flows}
     return out
 
 
+def interval_mean(t: np.ndarray, values: np.ndarray, t0: float, t1: float) -> float:
+    """Mean over (t0, t1] of a time history whose record k holds the mean over
+    (t_{k-1}, t_k] (the ``SPHBCS`` force columns): the records weighted by their
+    intervals."""
+    if t.size < 2:
+        return float("nan")
+    dt = np.diff(t)
+    keep = (t[1:] > t0) & (t[1:] <= t1 * (1 + 1e-12)) & (dt > 0)
+    if not keep.any():
+        return float("nan")
+    return float(np.sum(values[1:][keep] * dt[keep]) / np.sum(dt[keep]))
+
+
 def compare(measured: dict, ref: dict) -> list[mt.Row]:
     n = measured.get("n_frames", 1)
     avg = f"mean of {n} frames over the last 10 b/V" if n > 1 else "final state"
     rows = [mt.rel_row("force per unit width [N/m]", ref["force"], measured["force"],
-                       TOLERANCE["force"], avg),
+                       TOLERANCE["force"], "plate reaction (SPHBCS FZ), mean over the last "
+                       "10 b/V"),
             mt.rel_row("stagnation Cp", 1.0, measured["cp_stag"], TOLERANCE["stagnation Cp"],
                        avg)]
-    if "force_inner" in measured:   # where the excess force comes from: the outlet ends
-        row = mt.rel_row("force per unit width, |x/b| <= 5 [N/m]", ref["force"],
-                         measured["force_inner"], np.nan)
-        row.passed, row.note = True, "reported only: the plate ends near the outlets left out"
-        rows.append(row)
+    for key, label, note in (
+            ("force_p", "force per unit width from the first-layer pressure [N/m]",
+             "reported only: the noisy first-layer pressure, " + avg),
+            ("force_p_inner", "the same, |x/b| <= 5 [N/m]",
+             "reported only: the plate ends near the outlets left out")):
+        if key in measured:
+            row = mt.rel_row(label, ref["force"], measured[key], np.nan)
+            row.passed, row.note = True, note
+            rows.append(row)
     keep = np.abs(measured["xb"]) <= 3.0
     err = float(np.max(np.abs(measured["cp"][keep] - np.interp(measured["xb"][keep], ref["xb"],
                                                                ref["cp"])))) if keep.any() \
