@@ -20,15 +20,25 @@ cut-off +17.7 %), and the run takes 3,675 cycles instead of 4,889.
 Reference (exact, ``data/analytic/jet_normal_plate_pressure.csv``): Cp(x/b) = 1 - s^2 along the
 plate, stagnation Cp = 1, force per unit width F = rho V^2 b, flux split Q/2 per side.
 
-Measured over the last 10 b/V, as the README asks for the force: the plate pressure, the
-force and the stagnation Cp are means over the animation frames of that window
+Measured over the last 10 b/V, as the README asks for the force.  The force is the plate's
+reaction, the time history ``SPHBCS/<plate>/FZ`` (the pair forces between the particles and
+the plate's ghosts, pressure and artificial viscosity, as impulse over time) averaged over
+the window: with OUT-p at b/dx = 10 it is 11,998 N/m against rho V^2 b = 12,000 (0.02 %).
+The plate pressure and the stagnation Cp are means over the animation frames of the window
 (``FRAMES_PER_WINDOW``; a single state carries the acoustic noise of the impact, in which the
-stagnation Cp moved between 0.97 and 1.55 with rounding-level changes of the solver).  Cp of
-the first particle layer (z < dx) in x-bins of width dx, the force as the integral of that
-pressure, the stagnation Cp as the mean over the particles within 2 h of the stagnation
-point; the flux split from the outlet ``/TH/SPH_FLOW`` rates over the same window.  The Cp
-tolerance (0.05) is stated for b/dx >= 30 and only applied there.  Without frames (a result
-with no output folder) the final state is used and the rows say so.
+stagnation Cp moved between 0.97 and 1.55 with rounding-level changes of the solver): Cp of
+the first particle layer (z < dx) in x-bins of width dx, and the mean over the particles
+within 2 h of the stagnation point.  Session 9: the integral of that first-layer pressure
+(the force of sessions 4-8, now an info row) is 13-14 % above rho V^2 b at b/dx = 10, 20 and
+30 while the reaction is exact.  The first layer's pressure is noisy from particle to
+particle (-0.5 q to 3 q in one state, q = rho V^2 / 2; a few particles stretched to
+rho = 940 are cut at Pmin = -0.5 q): the cut-off and the convex EOS raise the mean of the
+layer above the pressure that carries the jet (along the axis, p + rho |v|^2 / 2 stays within
+3 % of q down to z = 0.3 b and reaches 1.13 q in the first layer).  The flux split comes from
+the outlet ``/TH/SPH_FLOW`` rates over the same window.  The Cp tolerance (0.05) is stated
+for b/dx >= 30 and only applied there.  Without frames (a result with no output folder) the
+final state is used and the rows say so; without the SPHBCS time history the force row
+fails.
 """
 
 from __future__ import annotations
