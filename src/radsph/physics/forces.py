@@ -141,6 +141,15 @@ def stab_tensor_kernel(sig, active, part, xi_tab, dpnear, rstab, sstab):
 
 
 @njit(cache=True, inline="always")
+def stress_times(s, g0, g1, g2):
+    """``s . g`` for a symmetric tensor in Voigt order ``xx yy zz xy yz xz`` (an array row
+    or a 6-tuple)."""
+    return (s[0] * g0 + s[3] * g1 + s[5] * g2,
+            s[3] * g0 + s[1] * g1 + s[4] * g2,
+            s[5] * g0 + s[4] * g1 + s[2] * g2)
+
+
+@njit(cache=True, inline="always")
 def row_stress(sig, i, spherical):
     """Stress of row ``i`` as the force uses it (Voigt 6-tuple): its spherical part only
     for a Morris LAW6 part (``spherical``)."""
@@ -193,7 +202,7 @@ def ghost_pairs_general(i, blk, n, nbr_start, nbr_end, nbr, x, v, gx, gv, gowner
     """``wall[blk, m] -= F_{i <- j'}`` for every ghost neighbour ``j'`` of row ``i``: the
     pair terms of ``forces_kernel`` (stress, Morris, Xi_Stab, artificial viscosity) for one
     pair at a time."""
-    s0, s1, s2, s3, s4, s5 = row_stress(sig, i, nu_tab[part[i]] > 0.0)
+    si = row_stress(sig, i, nu_tab[part[i]] > 0.0)
     mui = rho[i] * nu_tab[part[i]]
     al = alpha[i]
     gm = gradient_matrix(al, bmat, i)
@@ -228,12 +237,11 @@ def ghost_pairs_general(i, blk, n, nbr_start, nbr_end, nbr, x, v, gx, gv, gowner
             c1 = sp * gj1
             c2 = sp * gj2
         else:
-            c0 = sj[0] * gj0 + sj[3] * gj1 + sj[5] * gj2
-            c1 = sj[3] * gj0 + sj[1] * gj1 + sj[4] * gj2
-            c2 = sj[5] * gj0 + sj[4] * gj1 + sj[2] * gj2
-        f0 = vv * ((s0 * gi0 + s3 * gi1 + s5 * gi2) - c0)
-        f1 = vv * ((s3 * gi0 + s1 * gi1 + s4 * gi2) - c1)
-        f2 = vv * ((s5 * gi0 + s4 * gi1 + s2 * gi2) - c2)
+            c0, c1, c2 = stress_times(sj, gj0, gj1, gj2)
+        a0, a1, a2 = stress_times(si, gi0, gi1, gi2)
+        f0 = vv * (a0 - c0)
+        f1 = vv * (a1 - c1)
+        f2 = vv * (a2 - c2)
         if use_morris:
             km = morris_factor(mass[i], mass[o], mui, rho[o] * nuj, rho[i], rho[o], dw, r2, hij)
             f0 += km * (v[i, 0] - gvm[gg, 0])
@@ -245,14 +253,11 @@ def ghost_pairs_general(i, blk, n, nbr_start, nbr_end, nbr, x, v, gx, gv, gowner
                 ww = w * hij * hij * hij
                 ww = ww * ww
                 k = vv * ww * ww * ss
-                ri = rstab[i]
-                rj = grstab[gg]
-                f0 += k * ((ri[0] * gi0 + ri[3] * gi1 + ri[5] * gi2)
-                           - (rj[0] * gj0 + rj[3] * gj1 + rj[5] * gj2))
-                f1 += k * ((ri[3] * gi0 + ri[1] * gi1 + ri[4] * gi2)
-                           - (rj[3] * gj0 + rj[1] * gj1 + rj[4] * gj2))
-                f2 += k * ((ri[5] * gi0 + ri[4] * gi1 + ri[2] * gi2)
-                           - (rj[5] * gj0 + rj[4] * gj1 + rj[2] * gj2))
+                a0, a1, a2 = stress_times(rstab[i], gi0, gi1, gi2)
+                c0, c1, c2 = stress_times(grstab[gg], gj0, gj1, gj2)
+                f0 += k * (a0 - c0)
+                f1 += k * (a1 - c1)
+                f2 += k * (a2 - c2)
         mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
         if mu < 0.0:
             kv = viscosity_factor(mu * (0.5 * (sw[i] + sw[o])),
@@ -389,9 +394,10 @@ def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, v
                     q1 += vv * (sp * gj1)
                     q2 += vv * (sp * gj2)
                 else:
-                    q0 += vv * (sj[0] * gj0 + sj[3] * gj1 + sj[5] * gj2)
-                    q1 += vv * (sj[3] * gj0 + sj[1] * gj1 + sj[4] * gj2)
-                    q2 += vv * (sj[5] * gj0 + sj[4] * gj1 + sj[2] * gj2)
+                    c0, c1, c2 = stress_times(sj, gj0, gj1, gj2)
+                    q0 += vv * c0
+                    q1 += vv * c1
+                    q2 += vv * c2
                 if use_morris:
                     km = morris_factor(mi, mass[o], mui, rho[o] * nuj, rhoi, rho[o], dw, r2, hij)
                     fm0 += km * um0
@@ -407,9 +413,10 @@ def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, v
                         ts0 += k * gi0
                         ts1 += k * gi1
                         ts2 += k * gi2
-                        qs0 += k * (rj[0] * gj0 + rj[3] * gj1 + rj[5] * gj2)
-                        qs1 += k * (rj[3] * gj0 + rj[1] * gj1 + rj[4] * gj2)
-                        qs2 += k * (rj[5] * gj0 + rj[4] * gj1 + rj[2] * gj2)
+                        c0, c1, c2 = stress_times(rj, gj0, gj1, gj2)
+                        qs0 += k * c0
+                        qs1 += k * c1
+                        qs2 += k * c2
                 mu = hij * (u0 * d0 + u1 * d1 + u2 * d2) / (r2 + 0.01 * hij * hij)
                 if mu < 0.0:
                     k = viscosity_factor(mu * (0.5 * (swi + sw[o])), 0.5 * (qai + qa_tab[part[o]]),
