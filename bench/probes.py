@@ -1,11 +1,12 @@
-"""``python -m bench.probes [--case channel|dam] [--size 100000] [--lattice fcc|cubic]``
+"""``python -m bench.probes [--case channel|dam] [--size 100000] [--lattice fcc|cubic] [--resort]``
 
 The memory bound of the pair loops.  On a bench deck after three cycles, times (best and
 median of 7): a pass that only gathers the density record ``x, v, h, V`` of every true
 neighbour into the SIMD buffer of pairs.py and sums ``V`` (no kernel, no arithmetic), the
 density kernel and the force kernel.  The gather pass is the least that any sum over the
 true neighbours costs with these records; a step makes three such passes (classification,
-density, forces).
+density, forces).  ``--resort`` times instead the parts of five re-sorts and of the
+classification that follows each.
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--case", choices=["channel", "dam"], default="channel")
     p.add_argument("--size", type=int, default=100000)
     p.add_argument("--lattice", choices=["fcc", "cubic"], default="fcc")
+    p.add_argument("--resort", action="store_true", help="time the parts of a re-sort")
     args = p.parse_args(argv)
 
     from bench import decks
@@ -70,6 +72,8 @@ def main(argv: list[str] | None = None) -> int:
     for _ in range(3):
         sim.step()
     st, be = sim.state, sim.backend
+    if args.resort:
+        return resort_parts(sim, path.name)
     nb, g = st.neighbours, st.ghosts
     rows = np.flatnonzero(st.active == 1)
     counts = nb.nbr_end - nb.nbr_start[:-1]
@@ -92,6 +96,53 @@ def main(argv: list[str] | None = None) -> int:
         best, med = _best_median(f)
         print(f"    {name:<12} best {best * 1e3:7.2f} ms  median {med * 1e3:7.2f} ms  "
               f"({best / max(pairs, 1) * 1e9:.2f} ns per pair)")
+    return 0
+
+
+def resort_parts(sim, name: str, reps: int = 5) -> int:
+    """Mean time of the parts of ``reps`` re-sorts (the module functions the backend calls,
+    wrapped by timers for this probe only) and of the classification after each."""
+    import radsph.physics.backend as backend_mod
+    from radsph.physics import ghosts, neighbours
+
+    times: dict[str, float] = {}
+
+    def timed(label, f):
+        def wrapper(*a, **k):
+            t0 = time.perf_counter()
+            out = f(*a, **k)
+            times[label] = times.get(label, 0.0) + time.perf_counter() - t0
+            return out
+        return wrapper
+
+    targets = [(backend_mod, "cell_grid", "cell grid"), (backend_mod, "cell_permutation",
+               "cell sort"), (backend_mod, "build_candidates", "candidate lists"),
+               (neighbours, "_count_real", "  count real"), (neighbours, "_fill_real",
+               "  fill real"), (neighbours, "_count_ghosts", "  count ghosts"),
+               (neighbours, "_fill_ghosts", "  fill ghosts"), (ghosts, "select_ghost_owners",
+               "ghost owners"), (backend_mod, "image_bits", "image bits")]
+    saved = [(mod, attr, getattr(mod, attr)) for mod, attr, _ in targets]
+    st, be = sim.state, sim.backend
+    try:
+        for mod, attr, label in targets:
+            setattr(mod, attr, timed(label, getattr(mod, attr)))
+        st.permute = timed("permutation", st.permute)
+        total = classify = 0.0
+        for _ in range(reps):
+            t0 = time.perf_counter()
+            be.resort(st)
+            t1 = time.perf_counter()
+            be.classify(st)
+            total += t1 - t0
+            classify += time.perf_counter() - t1
+    finally:
+        for mod, attr, f in saved:
+            setattr(mod, attr, f)
+        del st.permute
+    print(f"{name}: re-sort {total / reps * 1e3:.1f} ms, the classification after it "
+          f"{classify / reps * 1e3:.1f} ms (means of {reps})")
+    for label, t in times.items():
+        print(f"    {label:<16} {t / reps * 1e3:7.1f} ms")
     return 0
 
 
