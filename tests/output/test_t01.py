@@ -195,3 +195,27 @@ def test_no_dt_th(tmp_path):
     sim, _ = fakesim.run(model, tmp_path, n_cycles=6, quiet=True)
     _, data = read_csv(tmp_path / "CASET01.csv")
     assert list(data[:, 0]) == [0.0, pytest.approx(sim.time)]
+
+
+def test_sphbcs_force_columns_are_interval_means_of_the_impulse():
+    """``SPHBCS/<id>/FX|FY|FZ`` (CSV only): the first record gives the force of its cycle,
+    each later one the impulse since the previous record over the time it covers."""
+    from types import SimpleNamespace
+
+    from radsph.output.th import WallForces
+
+    model = SimpleNamespace(sphbcs=[SimpleNamespace(sphbcs_id=7), SimpleNamespace(sphbcs_id=9)])
+    walls = WallForces(model)
+    assert walls.columns == ["SPHBCS/7/FX", "SPHBCS/7/FY", "SPHBCS/7/FZ",
+                             "SPHBCS/9/FX", "SPHBCS/9/FY", "SPHBCS/9/FZ"]
+    now = np.array([[1.0, 2.0, 3.0], [-4.0, 0.0, 5.0]])
+    sim = SimpleNamespace(wall_impulse=np.zeros((2, 3)), wall_impulse_time=0.0,
+                          backend=SimpleNamespace(wall_force=now))
+    np.testing.assert_array_equal(walls.values(sim), now.ravel())
+    sim.wall_impulse = np.array([[2.0, 0.0, -1.0], [0.5, 0.5, 0.5]])
+    sim.wall_impulse_time = 0.5
+    np.testing.assert_allclose(walls.values(sim), (sim.wall_impulse / 0.5).ravel())
+    sim.wall_impulse = sim.wall_impulse + np.array([[1.0, 1.0, 1.0], [0.0, 0.0, 3.0]])
+    sim.wall_impulse_time = 1.5
+    np.testing.assert_allclose(walls.values(sim), [1.0, 1.0, 1.0, 0.0, 0.0, 3.0])
+    assert WallForces(SimpleNamespace(sphbcs=[])).values(sim).shape == (0,)
