@@ -27,6 +27,11 @@ and the stress of such a row enters ``F_i`` with its spherical part ``-P I`` onl
 deviatoric stress stays in ``sig`` for the outputs).  ``sum_i F_i.v_i = sum_i P_mv,i``
 without walls; with -v or R v ghosts the mirrored pairs conserve energy too.
 
+Wall reactions: for every ghost neighbour ``j'`` the kernels also add ``-F_{i <- j'}`` to
+``wall[block of i, image of j']``, the force of the fluid on that mirror image, pair by
+pair in a loop of their own (``wall_pair_force``, ``ghost_pairs_general``) so that the sums
+of ``F_i`` keep their order and their bits; the backend turns the images into planes.
+
 ``qa``, ``qb`` are the means of the two particles' part values (equal within a part; the
 mean keeps the pair force antisymmetric across parts).  Output: forces [M L T^-2]
 (``state.a`` is overwritten, not divided by m).  ``vol`` = m/rho and the switch ``sw`` = f
