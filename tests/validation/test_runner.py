@@ -141,3 +141,22 @@ def test_resolutions_limit_the_runs_made_now(tmp_path):
     path, recs = runner.validate(["C-3"], reuse=True, resolutions=set(), **quiet)
     assert len(calls) == 1 and len(recs) == 1 and "Not run yet" not in path.read_text()
     assert runner._resolutions("none") == set() and runner._resolutions("20, 30") == {20, 30}
+
+
+def test_state_fingerprint_sees_one_bit_and_ignores_inactive_rows():
+    """The fingerprint of validation/fingerprint.py changes with the last bit of any active
+    particle's state and not with an inactive (reserve) row."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from radsph.validation.fingerprint import state_digest
+
+    rng = np.random.default_rng(3)
+    st = SimpleNamespace(active=np.array([1, 1, 0]), x=rng.random((3, 3)), v=rng.random((3, 3)),
+                         rho=rng.random(3), eint=rng.random(3), a=rng.random((3, 3)))
+    d0 = state_digest(st)
+    st.x[2, 0] += 1.0                      # the reserve row
+    assert state_digest(st) == d0
+    st.v[1, 2] = np.nextafter(st.v[1, 2], 2.0)
+    assert state_digest(st) != d0
