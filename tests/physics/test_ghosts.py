@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from sph_cases import lattice, make_state
+from sph_cases import backend_pass, lattice, make_state
 
 from radsph.physics.backend import CpuBackend
 from radsph.physics.ghosts import SymmetryPlanes
@@ -61,14 +61,7 @@ def _lattice_pair(order, nu=0.0):
                             -0.7 * Z + 2.0 * Z**3 + 0.3 * X * Z], axis=1)
         st.c[:] = 40.0
         be = CpuBackend(st, None, planes)
-        be.resort(st)
-        be.classify(st)
-        be.update_ghosts(st)
-        be.correction(st)
-        be.density(st, 1e-4)
-        be.material(st, 1e-4)
-        be.mirror_ghost_stress(st)
-        be.forces(st)
+        backend_pass(st, be, 1e-4)
         out.append(st)
     return out
 
@@ -156,14 +149,7 @@ def test_corner_of_three_planes_equals_the_full_cloud(order):
                             -0.7 * Z + 0.3 * Z * X**2 * Y**2], axis=1)
         st.c[:] = 40.0
         be = CpuBackend(st, None, pl)
-        be.resort(st)
-        be.classify(st)
-        be.update_ghosts(st)
-        be.correction(st)
-        be.density(st, 1e-4)
-        be.material(st, 1e-4)
-        be.mirror_ghost_stress(st)
-        be.forces(st)
+        backend_pass(st, be, 1e-4)
         out.append(st)
     full_st, oct_st = out
     row = {int(k): i for i, k in enumerate(full_st.node_id)}
@@ -210,15 +196,11 @@ def test_wall_reactions_balance_the_forces_on_the_fluid(order, xi_stab, tied):
     st.v[:] = np.stack([-0.3 * X + 0.5 * Y, -0.2 * Y + 0.1 * Z, -0.7 * Z + 0.3 * X], axis=1)
     st.c[:] = 40.0
     be = CpuBackend(st, None, planes)
-    be.resort(st)
-    be.classify(st)
-    be.update_ghosts(st)
-    be.correction(st)
-    be.density(st, 1e-4)
-    be.material(st, 1e-4)
-    st.sig[:, :3] -= 1e4 * (1.0 + X)[:, None]   # a pressure that varies, in tension nowhere
-    be.mirror_ghost_stress(st)
-    be.forces(st)
+
+    def varying_pressure(s):   # a pressure that varies, in tension nowhere
+        s.sig[:, :3] -= 1e4 * (1.0 + X)[:, None]
+
+    backend_pass(st, be, 1e-4, after_material=varying_pressure)
     assert be.images.n == 7 and st.ghosts.n > 0
     fluid = st.a[st.active == 1].sum(axis=0)
     walls = be.image_force.sum(axis=0)

@@ -44,6 +44,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import FASTMATH, kernel_w, kernel_w_dw
+from .neighbours import first_ghost
 from .pairs import BLOCK, buffered_pair, gather_neighbours, gradient_matrix, shared_row
 
 
@@ -213,11 +214,8 @@ def ghost_pairs_general(i, blk, n, nbr_start, nbr_end, nbr, x, v, gx, gv, gowner
     gm = gradient_matrix(al, bmat, i)
     ia = shared_row(dalpha, i)
     vi = vol[i]
-    for p in range(nbr_start[i], nbr_end[i]):
-        j = nbr[p]
-        if j < n:
-            continue
-        gg = j - n
+    for p in range(first_ghost(nbr, nbr_start[i], nbr_end[i], n), nbr_end[i]):
+        gg = nbr[p] - n   # the true neighbours are ascending: real rows, then ghosts
         o = gowner[gg]
         if active[o] != 1:
             continue
@@ -605,16 +603,6 @@ def buffered_gradients(buf, k, al, dai0, dai1, dai2, corrected):
     return d0, d1, d2, u0, u1, u2, hij, r2, w, dw, gi0, gi1, gi2, gj0, gj1, gj2
 
 
-@njit(cache=True, inline="always")
-def first_ghost_column(jbuf, m, n):
-    """First column of the neighbour buffer that holds a ghost: a particle's neighbours are
-    gathered in ascending extended index, real rows (< n) first, then ghosts."""
-    k = m
-    while k > 0 and jbuf[k - 1] >= n:
-        k -= 1
-    return k
-
-
 @njit(cache=True, inline="always", error_model="numpy")
 def wall_pair_force(buf, k, row, uniform_q, isotropic, corrected, morris):
     """Force ``F_{i <- j}`` of the neighbour in buffer column ``k`` on row ``i``: the terms
@@ -743,7 +731,8 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, n
                     row = (al, dai0, dai1, dai2, voli, swi, ci, rhoi, mi, qai, qbi,
                            rec[i, o_mu] if morris else 0.0, ws0, rec[i, o_s + 1],
                            rec[i, o_s + 2], rec[i, o_s + 3], rec[i, o_s + 4], rec[i, o_s + 5])
-                for k in range(first_ghost_column(jbuf, m, n), m):
+                # gathered in ascending extended index: real rows first, then ghosts
+                for k in range(first_ghost(jbuf, 0, m, n), m):
                     p0, p1, p2 = wall_pair_force(buf, k, row, uniform_q, isotropic, corrected,
                                                  morris)
                     img = gimage[jbuf[k] - n]

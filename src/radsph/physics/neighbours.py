@@ -361,7 +361,7 @@ def _candidate_offset(x, h, gx, gowner, n, i, j):
 
 
 @njit(cache=True, inline="always")
-def _first_ghost(cand, a, b, n):
+def first_ghost(cand, a, b, n):
     """First position in the ascending ``cand[a:b]`` holding a ghost (index >= n), or b."""
     lo = a
     hi = b
@@ -439,8 +439,8 @@ def classify_pass(cand_start, cand, nbr_end, x, h, active, gx, gowner, lneigh, n
             # flag the candidates in their present order (most rows keep their split): each
             # block is ascending, its real rows (< n) before its ghosts, so four loops
             # without a branch on the index
-            pr = _first_ghost(cand, p0, pe, n)
-            pg = _first_ghost(cand, pe, p1, n)
+            pr = first_ghost(cand, p0, pe, n)
+            pg = first_ghost(cand, pe, p1, n)
             c0, b0 = _flag_block(x, h, active, gx, gowner, n, cand, i, p0, pr, p0, flag,
                                  want_dp, False)
             c1, b1 = _flag_block(x, h, active, gx, gowner, n, cand, i, pr, pe, p0, flag,
