@@ -1,9 +1,13 @@
-"""``python -m bench [--sizes 25000,100000] [--steps 50] [--case channel|dam] [--threads N]``
+"""``python -m bench [--sizes 25000,100000] [--steps 50] [--case channel|dam] [--threads N]
+[--subnormals flush|keep|both]``
 
 Prints, per benchmark deck: particle-steps per second, seconds per step split by phase
 (neighbours, correction, density, material, forces, inout, kinematics, integration,
 output), the JIT warm-up time, peak memory per particle, the Numba thread count and the
-CPU model.  Figures, not timed tests: see bench/RESULTS.md for the recorded ones.
+CPU model.  ``--subnormals keep`` runs with IEEE gradual underflow instead of the solver's
+flush-to-zero (radsph/physics/fpenv.py); ``both`` runs each size with keep first, then
+flush, in the same process, and prints the ratio.  Figures, not timed tests: see
+bench/RESULTS.md for the recorded ones.
 """
 
 from __future__ import annotations
@@ -144,6 +148,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--warmup", type=int, default=3)
     p.add_argument("--threads", type=int, default=0)
     p.add_argument("--folder", default=None)
+    p.add_argument("--subnormals", choices=["flush", "keep", "both"], default="flush",
+                   help="flush to zero (the solver's default), keep (IEEE), or both")
     p.add_argument("--lattice", choices=["fcc", "cubic"], default="fcc",
                    help="initial packing (bench/decks.py): fcc, 42 neighbours at the "
                         "Radioss default h; cubic, 56")
@@ -168,8 +174,33 @@ def main(argv: list[str] | None = None) -> int:
                                  lattice=args.lattice)
         else:
             path = decks.dam_break(size, folder, lattice=args.lattice)
-        report(bench_one(path, args.steps, args.warmup))
+        runs = {}
+        for mode in (("keep", "flush") if args.subnormals == "both" else (args.subnormals,)):
+            set_subnormals(mode)
+            if args.subnormals == "both":
+                print(f"  subnormals: {mode}")
+            runs[mode] = bench_one(path, args.steps, args.warmup)
+            report(runs[mode])
+        if len(runs) == 2:
+            print(f"  flush / keep: {runs['flush']['psps'] / runs['keep']['psps']:.3f} x the "
+                  f"particle-steps per second")
+        set_subnormals("flush")
     return 0
+
+
+def set_subnormals(mode: str) -> None:
+    """``keep``: IEEE gradual underflow on every thread (and ``RADSPH_KEEP_SUBNORMALS``, so
+    that the simulation's backend leaves it); ``flush``: the solver's default."""
+    import os
+
+    from radsph.physics import fpenv
+
+    if mode == "keep":
+        os.environ["RADSPH_KEEP_SUBNORMALS"] = "1"
+        fpenv.flush_subnormals(False)
+    else:
+        os.environ.pop("RADSPH_KEEP_SUBNORMALS", None)
+        fpenv.flush_subnormals(True)
 
 
 if __name__ == "__main__":

@@ -1,1 +1,11 @@
-"""radsph.physics"""
+"""radsph.physics: the compute kernels.
+
+Importing the package sets flush-to-zero for subnormal numbers on the importing thread
+(fpenv.py), before any kernel runs, so that the Numba thread pool, started later from this
+thread, inherits it; ``CpuBackend`` sets it again on every thread of the pool.
+"""
+
+from radsph.physics import fpenv as _fpenv
+
+if _fpenv.supported() and not _fpenv.keep_subnormals():
+    _fpenv._set_bits(_fpenv.FLUSH, True)

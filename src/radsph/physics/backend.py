@@ -25,6 +25,7 @@ from numba import njit, prange
 
 from ..errors import SolverStop
 from ..state import GhostSet, ParticleState
+from . import fpenv
 from . import ghosts as gh
 from .correction import correction_kernel
 from .density import DENSITY_RECORD, density_kernel, pack_density_records
@@ -168,6 +169,10 @@ class CpuBackend:
     """
 
     def __init__(self, state: ParticleState, sphglo=None, planes: gh.SymmetryPlanes | None = None):
+        # subnormals flushed to zero on every thread of the pool (fpenv.py): a wave
+        # running into fluid at rest leaves them ahead of its front, each operation on
+        # one costs some hundred cycles; physical values are unchanged
+        self.subnormals_flushed = fpenv.flush_subnormals()
         self.alpha_sort = float(_sphglo_get(sphglo, "Alpha_sort", 0.25))
         self.lneigh = int(_sphglo_get(sphglo, "Lneigh", 120))
         self.nneigh = max(int(_sphglo_get(sphglo, "Nneigh", 240)), 1)
