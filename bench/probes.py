@@ -1,7 +1,8 @@
-"""``python -m bench.probes [--case channel|dam] [--size 100000] [--lattice fcc|cubic] [--resort]``
+"""``python -m bench.probes [--case channel|dam] [--size 100000] [--lattice fcc|cubic] [--resort]
+[--cycles 3]``
 
-The memory bound of the pair loops.  On a bench deck after three cycles, times (best and
-median of 7): a pass that only gathers the density record ``x, v, h, V`` of every true
+The memory bound of the pair loops.  On a bench deck after three cycles (``--cycles``),
+times (best and median of 7): a pass that only gathers the density record ``x, v, h, V`` of every true
 neighbour into the SIMD buffer of pairs.py and sums ``V`` (no kernel, no arithmetic), the
 density kernel and the force kernel.  The gather pass is the least that any sum over the
 true neighbours costs with these records; a step makes three such passes (classification,
@@ -57,6 +58,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--size", type=int, default=100000)
     p.add_argument("--lattice", choices=["fcc", "cubic"], default="fcc")
     p.add_argument("--resort", action="store_true", help="time the parts of a re-sort")
+    p.add_argument("--cycles", type=int, default=3, help="cycles run before the probe")
     args = p.parse_args(argv)
 
     from bench import decks
@@ -69,7 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     path = (decks.channel(args.size, folder, steps_hint=10, lattice=args.lattice)
             if args.case == "channel" else decks.dam_break(args.size, folder, args.lattice))
     sim = Simulation(read_deck(path), write_outputs=False)
-    for _ in range(3):
+    for _ in range(args.cycles):
         sim.step()
     st, be = sim.state, sim.backend
     if args.resort:

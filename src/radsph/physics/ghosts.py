@@ -177,6 +177,20 @@ def build_images(planes: SymmetryPlanes, parallel_tol: float = 1e-6) -> Images:
 # --------------------------------------------------------------------------- selection
 
 
+@njit(parallel=True, cache=True)
+def _near_planes(x, h, act, origin, normal, fac, hmax, near):
+    """``near[k, q]``: active row ``act[q]`` is within ``fac (h + h_max)`` of plane k, the
+    signed distance ``(x - o_k).n_k`` summed x, y, z in that order (for the axis planes of
+    every validation deck the same bits as any other order)."""
+    for q in prange(act.shape[0]):
+        i = act[q]
+        lim = fac * (h[i] + hmax)
+        for k in range(origin.shape[0]):
+            d = ((x[i, 0] - origin[k, 0]) * normal[k, 0] + (x[i, 1] - origin[k, 1]) * normal[k, 1]
+                 + (x[i, 2] - origin[k, 2]) * normal[k, 2])
+            near[k, q] = d <= lim
+
+
 def select_ghost_owners(x, h, active, planes: SymmetryPlanes, alpha: float,
                         images: Images | None = None):
     """Owners and images of the ghosts, and ``ghost_of[m, i]`` (extended index or -1).
@@ -192,10 +206,9 @@ def select_ghost_owners(x, h, active, planes: SymmetryPlanes, alpha: float,
         return np.zeros(0, np.int64), np.zeros(0, np.int32), ghost_of
     hmax = float(h[act].max())
     fac = np.sqrt(1.0 + alpha)
-    near = np.empty((planes.n, act.size), bool)
-    for k in range(planes.n):   # loop over planes (K is small), vectorised over particles
-        d = (x[act] - planes.origin[k]) @ planes.normal[k]
-        near[k] = d <= fac * (h[act] + hmax)
+    near = np.empty((planes.n, act.size), np.bool_)
+    _near_planes(x, h, act, np.ascontiguousarray(planes.origin, dtype=float),
+                 np.ascontiguousarray(planes.normal, dtype=float), fac, hmax, near)
     owners = []
     kinds = []
     for m in range(images.n):

@@ -31,24 +31,58 @@ MAX_CELLS_PER_PARTICLE = 4
 
 def cell_grid(x, h, active, alpha):
     """Cell size, grid origin and dims for the active rows; keys (-1 for inactive rows)."""
-    act = active == 1
-    n_act = int(act.sum())
+    n_act, lo, hi, hmax = _active_box(x, h, active)
     keys = np.full(x.shape[0], -1, np.int64)
     if n_act == 0:
         return 1.0, np.zeros(3), np.ones(3, np.int64), keys
-    xa = x[act]
-    lo = xa.min(axis=0)
-    hi = xa.max(axis=0)
-    size = float(np.sqrt(1.0 + alpha) * 2.0 * h[act].max()) * (1.0 + 1e-12)
+    size = float(np.sqrt(1.0 + alpha) * 2.0 * hmax) * (1.0 + 1e-12)
     ext = np.maximum(hi - lo, 0.0)
     while True:   # coarsen until the grid is not much larger than the particle count
         dims = np.floor(ext / size).astype(np.int64) + 1
         if int(np.prod(dims)) <= max(MAX_CELLS_PER_PARTICLE * n_act, 64):
             break
         size *= 1.25
-    ijk = np.minimum(np.floor((xa - lo) / size).astype(np.int64), dims - 1)
-    keys[act] = (ijk[:, 2] * dims[1] + ijk[:, 1]) * dims[0] + ijk[:, 0]
+    _cell_keys(x, active, lo, size, dims, keys)
     return size, lo, dims, keys
+
+
+@njit(parallel=True, cache=True)
+def _active_box(x, h, active):
+    """``(count, lo, hi, h_max)`` of the active rows (min and max: exact in any order)."""
+    n = x.shape[0]
+    nblk = (n + 4095) // 4096
+    cnt = np.zeros(nblk, np.int64)
+    lo = np.full((nblk, 3), np.inf)
+    hi = np.full((nblk, 3), -np.inf)
+    hm = np.full(nblk, -np.inf)
+    for b in prange(nblk):
+        for i in range(b * 4096, min(n, (b + 1) * 4096)):
+            if active[i] != 1:
+                continue
+            cnt[b] += 1
+            hm[b] = max(hm[b], h[i])
+            for a in range(3):
+                lo[b, a] = min(lo[b, a], x[i, a])
+                hi[b, a] = max(hi[b, a], x[i, a])
+    out_lo = np.empty(3)
+    out_hi = np.empty(3)
+    for a in range(3):
+        out_lo[a] = lo[:, a].min()
+        out_hi[a] = hi[:, a].max()
+    return cnt.sum(), out_lo, out_hi, hm.max()
+
+
+@njit(parallel=True, cache=True)
+def _cell_keys(x, active, lo, size, dims, keys):
+    """``keys[i] = (k_z dims_y + k_y) dims_x + k_x``, ``k_a = min(floor((x_a - lo_a) /
+    size), dims_a - 1)``, for the active rows."""
+    for i in prange(x.shape[0]):
+        if active[i] != 1:
+            continue
+        k0 = min(np.int64(np.floor((x[i, 0] - lo[0]) / size)), dims[0] - 1)
+        k1 = min(np.int64(np.floor((x[i, 1] - lo[1]) / size)), dims[1] - 1)
+        k2 = min(np.int64(np.floor((x[i, 2] - lo[2]) / size)), dims[2] - 1)
+        keys[i] = (k2 * dims[1] + k1) * dims[0] + k0
 
 
 def cell_permutation(keys):
@@ -100,65 +134,90 @@ def _cell_rows(cell_start, dims, ix, cy, cz):
 
 
 @njit(cache=True, inline="always")
-def _row_head(x, h, keys, dims, i):
-    """``(cell ix, iy, iz, x_i, y_i, z_i, h_i)`` of row i for a scan of the cells."""
+def _row_head(xt, h, keys, dims, i):
+    """``(cell ix, iy, iz, x_i, y_i, z_i, h_i)`` of row i for a scan of the cells (``xt``:
+    the positions by coordinate, ``(3, n)``, so that a scan reads them contiguously)."""
     ix, iy, iz = _cell_coords(keys[i], dims)
-    return ix, iy, iz, x[i, 0], x[i, 1], x[i, 2], h[i]
+    return ix, iy, iz, xt[0, i], xt[1, i], xt[2, i], h[i]
 
 
 @njit(cache=True, inline="always")
-def _gap(xi0, xi1, xi2, hi, x, h, j):
+def _gap(xi0, xi1, xi2, hi, xt, h, j):
     """``(|x_i - x_j|^2, h_i + h_j)``."""
-    return (xi0 - x[j, 0]) ** 2 + (xi1 - x[j, 1]) ** 2 + (xi2 - x[j, 2]) ** 2, hi + h[j]
+    return (xi0 - xt[0, j]) ** 2 + (xi1 - xt[1, j]) ** 2 + (xi2 - xt[2, j]) ** 2, hi + h[j]
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
+def _count_real(xt, h, n_act, keys, cell_start, dims, fac2, nneigh, count):
     """Candidates of each active row among the 27 cells around it.  Branch-free: every row
     of the cells adds its test, and the row itself (distance 0, always within) is taken
     off at the end, so the compiler vectorises the loop over a cell's rows."""
     for i in prange(n_act):
-        ix, iy, iz, xi0, xi1, xi2, hi = _row_head(x, h, keys, dims, i)
+        ix, iy, iz, xi0, xi1, xi2, hi = _row_head(xt, h, keys, dims, i)
         c = 0
         for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
             for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
                 c0, c1 = _cell_rows(cell_start, dims, ix, cy, cz)
-                for j in range(c0, c1):
-                    d2, s = _gap(xi0, xi1, xi2, hi, x, h, j)
+                for j in range(np.uint64(c0), np.uint64(c1)):   # unsigned: see _fill_real
+                    d2, s = _gap(xi0, xi1, xi2, hi, xt, h, j)
                     c += d2 <= fac2 * s * s
         count[i] = c - 1
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, out, scan_max):
+def _fill_real(xt, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, out,
+               strip_max):
     """Candidates of each active row (ascending: cells in order, rows of a cell in order)
     at ``out[start[i]:]``; more than ``nneigh`` of them: the ``nneigh`` nearest by
-    ``d^2/(h_i + h_j)^2``, ascending.  Rows are scanned into a block buffer of
-    ``scan_max`` entries (27 times the fullest cell) with a branch-free compaction."""
+    ``d^2/(h_i + h_j)^2``, ascending.  Per strip of three cells (at most ``strip_max``
+    rows) the tests go first into a flag buffer (a loop the compiler vectorises), then a
+    branch-free compaction stores the rows that pass.  The scans index with unsigned
+    integers: a signed index may be negative (counted from the end), and the select that
+    handles it turns the contiguous loads of ``xt`` into gathers (2.8x slower)."""
     for blk in prange((n_act + 63) // 64):
-        scan = np.empty(max(scan_max, 1), np.int32)
+        flag = np.empty(max(strip_max, 1), np.uint8)
+        scan = np.empty(max(27 * strip_max, 1), np.int32)
         for i in range(blk * 64, min(n_act, (blk + 1) * 64)):
-            ix, iy, iz, xi0, xi1, xi2, hi = _row_head(x, h, keys, dims, i)
+            ix, iy, iz, xi0, xi1, xi2, hi = _row_head(xt, h, keys, dims, i)
+            fi = full[i]
+            if fi == 0:
+                continue
+            p = start[i]
             c = 0
+            last = np.int64(0)   # the last row that passed
+            ui = np.uint64(i)
             for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
                 for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
                     c0, c1 = _cell_rows(cell_start, dims, ix, cy, cz)
-                    for j in range(c0, c1):
-                        d2, s = _gap(xi0, xi1, xi2, hi, x, h, j)
-                        scan[c] = j
-                        c += (d2 <= fac2 * s * s) and j != i
-            p = start[i]
-            if full[i] > nneigh:
+                    u0 = np.uint64(c0)
+                    for j in range(u0, np.uint64(c1)):
+                        d2, s = _gap(xi0, xi1, xi2, hi, xt, h, j)
+                        flag[j - u0] = (d2 <= fac2 * s * s) & (j != ui)
+                    if fi > nneigh:
+                        for j in range(c0, c1):
+                            scan[c] = j
+                            c += flag[j - c0]
+                    else:
+                        # straight into the list, branch-free: a row that fails lands at
+                        # out[p + c], which the next row that passes overwrites; the slot
+                        # index is held inside the row's own fi slots, so after the last
+                        # row that passes, a failing one may overwrite the last slot: it
+                        # is written again after the scan
+                        for j in range(c0, c1):
+                            f = np.int64(flag[j - c0])
+                            out[p + min(c, fi - 1)] = j
+                            last = j if f else last
+                            c += f
+            if fi <= nneigh:
+                out[p + fi - 1] = last
+            else:
                 rat = np.empty(c)
                 for q in range(c):
-                    d2, s = _gap(xi0, xi1, xi2, hi, x, h, scan[q])
+                    d2, s = _gap(xi0, xi1, xi2, hi, xt, h, scan[q])
                     rat[q] = d2 / (s * s)
                 keep = np.sort(scan[:c][np.argsort(rat, kind="mergesort")[:nneigh]])
                 for q in range(nneigh):
                     out[p + q] = keep[q]
-            else:
-                for q in range(c):
-                    out[p + q] = scan[q]
 
 
 @njit(cache=True)
@@ -191,8 +250,8 @@ def _ghost_within(x, h, i, g, gx, gowner, n, fac2):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _count_ghosts(x, h, n, n_act, keys, cell_start, dims, fac2, ghost_of, gx, gowner, box,
-                  hmax, count):
+def _count_ghosts(x, xt, h, n, n_act, keys, cell_start, dims, fac2, ghost_of, gx, gowner,
+                  box, hmax, count):
     """Ghost candidates of each active row, counted from the cells (no candidate list
     needed): the ghosts of image ``k`` of the row itself and of its real candidates (the
     27 cells, the test of ``_count_real``) within ``sqrt(fac2) (h_i + h_o)``.  Images whose
@@ -201,7 +260,7 @@ def _count_ghosts(x, h, n, n_act, keys, cell_start, dims, fac2, ghost_of, gx, go
     ghosts of all of them, an upper bound of what the capped list keeps."""
     kp = ghost_of.shape[0]
     for i in prange(n_act):
-        ix, iy, iz, xi0, xi1, xi2, hi = _row_head(x, h, keys, dims, i)
+        ix, iy, iz, xi0, xi1, xi2, hi = _row_head(xt, h, keys, dims, i)
         reach = hi + hmax
         reach2 = fac2 * reach * reach
         c = 0
@@ -211,14 +270,17 @@ def _count_ghosts(x, h, n, n_act, keys, cell_start, dims, fac2, ghost_of, gx, go
             for cz in range(max(iz - 1, 0), min(iz + 2, dims[2])):
                 for cy in range(max(iy - 1, 0), min(iy + 2, dims[1])):
                     c0, c1 = _cell_rows(cell_start, dims, ix, cy, cz)
-                    for j in range(c0, c1):
-                        g = ghost_of[k, j]
-                        if g < 0:
-                            continue
-                        d2, s = _gap(xi0, xi1, xi2, hi, x, h, j)
-                        if d2 <= fac2 * s * s and _ghost_within(x, h, i, g, gx, gowner, n,
-                                                                fac2):
-                            c += 1
+                    # branch-free, so that the compiler vectorises it: a row without a
+                    # ghost of image k reads ghost 0 and its test is masked out
+                    for j in range(np.uint64(c0), np.uint64(c1)):
+                        g = np.int64(ghost_of[k, j])
+                        d2, s = _gap(xi0, xi1, xi2, hi, xt, h, j)
+                        gq = np.uint64(max(g - n, 0))
+                        o = gowner[gq]
+                        e2 = ((xi0 - gx[gq, 0]) ** 2 + (xi1 - gx[gq, 1]) ** 2
+                              + (xi2 - gx[gq, 2]) ** 2)
+                        t = hi + h[o]
+                        c += (g >= 0) & (d2 <= fac2 * s * s) & (e2 <= fac2 * t * t)
         count[i] = c
 
 
@@ -311,22 +373,24 @@ def build_candidates(x, h, active, alpha, nneigh, ghost_of, gx, gowner, grid=Non
     cell_start = np.searchsorted(keys[:n_act], np.arange(ncell + 1)).astype(np.int64)
     fac2 = 1.0 + alpha
     full = np.zeros(n, np.int64)
-    _count_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full)
+    xt = np.ascontiguousarray(x[:n_act].T)   # (3, n_act): the scans read it contiguously
+    _count_real(xt, h, n_act, keys, cell_start, dims, fac2, nneigh, full)
     rcount = np.minimum(full, nneigh)
     gcount = np.zeros(n, np.int64)
     if gowner.shape[0]:
         box = ghost_boxes(ghost_of, gx, n)
         hmax = float(h[gowner].max())
-        _count_ghosts(x, h, n, n_act, keys, cell_start, dims, fac2, ghost_of, gx, gowner,
-                      box, hmax, gcount)
+        _count_ghosts(x, xt, h, n, n_act, keys, cell_start, dims, fac2, ghost_of, gx,
+                      gowner, box, hmax, gcount)
     # the list is allocated once, at its final size: real block then ghosts per row
     # (growing a real-only list would copy it: some 270 B per particle more at the peak
     # of a re-sort)
     start = np.zeros(n + 1, np.int64)
     _prefix(rcount + gcount, start)
     cand = np.zeros(int(start[-1]), np.int32)
-    _fill_real(x, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, cand,
-               27 * int(np.diff(cell_start).max(initial=0)))
+    _fill_real(xt, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, cand,
+               3 * int(np.diff(cell_start).max(initial=0)))
+    del xt
     if gowner.shape[0] == 0:
         return start, cand
     used = gcount
@@ -387,7 +451,7 @@ def _flag_block(x, h, active, gx, gowner, n, cand, i, a, b, p0, flag, want_dp, g
     xi1 = x[i, 1]
     xi2 = x[i, 2]
     hi = h[i]
-    for p in range(a, b):
+    for p in range(np.uint64(a), np.uint64(b)):   # unsigned: contiguous loads (_fill_real)
         if ghosts:
             g = cand[p] - n
             o = gowner[g]
@@ -403,7 +467,7 @@ def _flag_block(x, h, active, gx, gowner, n, cand, i, a, b, p0, flag, want_dp, g
         r2 = d0 * d0 + d1 * d1 + d2 * d2
         s2 = s * s
         true = (r2 < s2) & (active[o] == 1)
-        flag[p - p0] = 1 if true else 0
+        flag[p - np.uint64(p0)] = 1 if true else 0
         c += 1 if true else 0
         if want_dp:
             best = min(best, r2 / s2 if true else 1e300)
@@ -452,9 +516,25 @@ def classify_pass(cand_start, cand, nbr_end, x, h, active, gx, gowner, lneigh, n
             c = c0 + c1 + c2 + c3
             moved = (pe - p0) - (c0 + c1) + (c2 + c3)   # true ones that left + new ones
             best = min(min(b0, b1), min(b2, b3))
-            if moved:
+            if moved and pe == p1:
+                # one ascending block (right after a re-sort): split it in place, true
+                # neighbours to the front, the others after, both ascending.  Branch-free
+                # (the flags are unpredictable): a false one also lands at cand[p0 + t]
+                # (t <= q: already read), where the next true one or rest[0] overwrites it
+                t = 0
+                r = 0
+                for q in range(p1 - p0):
+                    f = np.int64(flag[q])
+                    e = cand[p0 + q]
+                    cand[p0 + t] = e
+                    rest[r] = e
+                    t += f
+                    r += 1 - f
+                for q in range(r):
+                    cand[p0 + t + q] = rest[q]
+            elif moved:
                 # merge the two ascending blocks back into one ascending list and split it
-                # again: true neighbours to the front, the others after, both ascending
+                # again in the same way
                 for q in range(p1 - p0):
                     seg[q] = cand[p0 + q]
                 na = pe - p0
@@ -469,12 +549,11 @@ def classify_pass(cand_start, cand, nbr_end, x, h, active, gx, gowner, lneigh, n
                     else:
                         k = ib
                         ib += 1
-                    if flag[k]:
-                        cand[p0 + t] = seg[k]
-                        t += 1
-                    else:
-                        rest[r] = seg[k]
-                        r += 1
+                    f = np.int64(flag[k])
+                    cand[p0 + t] = seg[k]
+                    rest[r] = seg[k]
+                    t += f
+                    r += 1 - f
                 for q in range(r):
                     cand[p0 + t + q] = rest[q]
             nbr_end[i] = p0 + c
