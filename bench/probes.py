@@ -1,13 +1,13 @@
 """``python -m bench.probes [--case channel|dam] [--size 100000] [--lattice fcc|cubic] [--resort]
 [--cycles 3]``
 
-The memory bound of the pair loops.  On a bench deck after three cycles (``--cycles``),
+The memory bound of the pair loops. On a bench deck after three cycles (``--cycles``),
 times (best and median of 7): a pass that only gathers the density record ``x, v, h, V``
-of every true neighbour into the SIMD buffer of pairs.py and sums ``V`` (no kernel, no arithmetic), the
-density kernel and the force kernel.  The gather pass is the least that any sum over the
-true neighbours costs with these records; a step makes three such passes (classification,
-density, forces).  ``--resort`` times instead the parts of five re-sorts and of the
-classification that follows each.
+of every true neighbour into the SIMD buffer of pairs.py and sums ``V`` (no kernel, no
+arithmetic), the density kernel and the force kernel. The gather pass is the least that
+any sum over the true neighbours costs with these records; a step makes three such passes
+(classification, density, forces). ``--resort`` times instead the parts of five re-sorts
+and of the classification that follows each.
 """
 
 from __future__ import annotations
