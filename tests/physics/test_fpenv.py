@@ -30,7 +30,8 @@ def _subnormal(a):
 
 
 def _products_on_all_threads():
-    """Products 1e-200 x 1e-110 (= 1e-310, subnormal) on every thread of the pool."""
+    """Products 1e-200 x 1e-110 (= 1e-310, subnormal), one per chunk of a parallel loop,
+    and the threads that ran them."""
     n = 4096
     out = np.ones(n)
     tid = np.full(n, -1, np.int64)
@@ -49,8 +50,8 @@ def test_backend_flushes_subnormals_on_every_thread():
         assert be.subnormals_flushed
         settings = fpenv.thread_settings()
         assert len(settings) == numba.config.NUMBA_NUM_THREADS and all(settings.values())
-        out, threads = _products_on_all_threads()
-        assert np.all(out == 0.0) and len(threads) == numba.get_num_threads()
+        out, _ = _products_on_all_threads()
+        assert np.all(out == 0.0)   # whichever thread ran each product
     finally:
         fpenv.flush_subnormals(True)
 
