@@ -176,7 +176,7 @@ def _fill_real(xt, h, n_act, keys, cell_start, dims, fac2, nneigh, full, start, 
     handles it turns the contiguous loads of ``xt`` into gathers (2.8x slower)."""
     for blk in prange((n_act + 63) // 64):
         flag = np.empty(max(strip_max, 1), np.uint8)
-        scan = np.empty(max(27 * strip_max, 1), np.int32)
+        scan = np.empty(max(9 * strip_max, 1), np.int32)   # nine strips
         for i in range(blk * 64, min(n_act, (blk + 1) * 64)):
             ix, iy, iz, xi0, xi1, xi2, hi = _row_head(xt, h, keys, dims, i)
             fi = full[i]
