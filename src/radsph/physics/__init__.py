@@ -7,5 +7,4 @@ thread, inherits it; ``CpuBackend`` sets it again on every thread of the pool.
 
 from radsph.physics import fpenv as _fpenv
 
-if _fpenv.supported() and not _fpenv.keep_subnormals():
-    _fpenv._set_bits(_fpenv.FLUSH, True)
+_fpenv.flush_this_thread()

@@ -119,6 +119,13 @@ def keep_subnormals() -> bool:
     return os.environ.get("RADSPH_KEEP_SUBNORMALS", "") not in ("", "0")
 
 
+def flush_this_thread() -> None:
+    """FTZ and DAZ on the calling thread only (unless unsupported or
+    ``RADSPH_KEEP_SUBNORMALS``): threads it starts later inherit them."""
+    if supported() and not keep_subnormals():
+        _set_bits(np.uint32(FLUSH), True)
+
+
 def flush_subnormals(on: bool = True) -> bool:
     """FTZ and DAZ on (``on``) or off on this thread and every thread of the Numba pool.
     Returns True when every thread now has the asked setting; False where the CPU has no

@@ -177,17 +177,23 @@ def build_images(planes: SymmetryPlanes, parallel_tol: float = 1e-6) -> Images:
 # --------------------------------------------------------------------------- selection
 
 
+@njit(cache=True, inline="always")
+def plane_distance(x, i, origin, normal, k):
+    """Signed distance ``(x_i - o_k).n_k`` of row i from plane k, summed x, y, z in that
+    order (for axis planes the same bits as any other order)."""
+    return ((x[i, 0] - origin[k, 0]) * normal[k, 0] + (x[i, 1] - origin[k, 1]) * normal[k, 1]
+            + (x[i, 2] - origin[k, 2]) * normal[k, 2])
+
+
 @njit(parallel=True, cache=True)
 def _near_planes(x, h, act, origin, normal, fac, hmax, near):
-    """``near[k, q]``: active row ``act[q]`` is within ``fac (h + h_max)`` of plane k, the
-    signed distance ``(x - o_k).n_k`` summed x, y, z in that order (for the axis planes of
-    every validation deck the same bits as any other order)."""
+    """``near[k, q]``: active row ``act[q]`` is within ``fac (h + h_max)`` of plane k
+    (``plane_distance``)."""
     for q in prange(act.shape[0]):
         i = act[q]
         lim = fac * (h[i] + hmax)
         for k in range(origin.shape[0]):
-            d = ((x[i, 0] - origin[k, 0]) * normal[k, 0] + (x[i, 1] - origin[k, 1]) * normal[k, 1]
-                 + (x[i, 2] - origin[k, 2]) * normal[k, 2])
+            d = plane_distance(x, i, origin, normal, k)
             near[k, q] = d <= lim
 
 
@@ -317,8 +323,7 @@ def rebound(x, v, sig, h, active, origin, normal, tied, hit):
         if active[i] != 1:
             continue
         for k in range(origin.shape[0]):
-            d = ((x[i, 0] - origin[k, 0]) * normal[k, 0] + (x[i, 1] - origin[k, 1]) * normal[k, 1]
-                 + (x[i, 2] - origin[k, 2]) * normal[k, 2])
+            d = plane_distance(x, i, origin, normal, k)
             if d < -1e-20 * h[i]:
                 hit[i] += 1
                 for a in range(3):

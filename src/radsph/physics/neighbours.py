@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from radsph.physics.ghosts import plane_distance
 from radsph.physics.kernel import FASTMATH
 
 MAX_CELLS_PER_PARTICLE = 4
@@ -726,9 +727,7 @@ def need_resort_kernel(x, x_sort, h, h_sort, active, sorted_flag, fac, g_owner, 
             # an image it has no ghost for, now within reach of all its planes
             any_near = False
             for k in range(kp):
-                d = ((x[i, 0] - p_origin[k, 0]) * p_normal[k, 0]
-                     + (x[i, 1] - p_origin[k, 1]) * p_normal[k, 1]
-                     + (x[i, 2] - p_origin[k, 2]) * p_normal[k, 2])
+                d = plane_distance(x, i, p_origin, p_normal, k)
                 near[k] = d < h[i] + hmax
                 if near[k]:
                     any_near = True
