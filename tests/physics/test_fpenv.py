@@ -81,6 +81,9 @@ def _run_ob3(keep: bool, monkeypatch):
         fpenv.flush_subnormals(False)
     else:
         monkeypatch.delenv("RADSPH_KEEP_SUBNORMALS", raising=False)
+    # the deck of sessions 4-10, Order -1 (the record force kernel): with Order 1 the flushed
+    # values also reach v and a, where they are below 1.2e-154 (x and rho stay identical)
+    monkeypatch.setattr(ob3_waves, "ORDER_3A", -1)
     with tempfile.TemporaryDirectory() as folder:
         sim = Simulation(read_deck(ob3_waves.write_deck(Path(folder), 200, "3a")),
                          write_outputs=False)

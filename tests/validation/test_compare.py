@@ -105,8 +105,19 @@ def test_ob3a_piston_exact_passes_and_perturbed_fails():
     assert set(m["arrivals"]) == {"0.25L", "0.5L", "0.75L"}
     rows = ob3_waves.compare(m, ref)
     assert passes(rows), [r for r in rows if not r.passed]
-    assert len(rows) == 6
+    assert len(rows) == 7
     assert not passes(ob3_waves.compare(ob3_waves.measure(piston_result(meta, 1.03), meta), ref))
+
+
+def test_ob3a_spacing_density_reads_the_lattice():
+    # 2 x 2 particles per layer of mass 1000 dx^3, layers dx apart: rho0; 0.1 % closer: +0.1 %
+    dx = 0.005
+    layers = np.repeat(np.arange(200) * dx, 4)
+    mass = np.full(layers.size, 1000.0 * dx**3)
+    area = (2 * dx) ** 2
+    # (the straight line through a staircase of 4 equal x per layer: a bias of 2.3e-5 here)
+    assert abs(ob3_waves.spacing_density(layers, mass, area) / 1000.0 - 1.0) < 5e-5
+    assert abs(ob3_waves.spacing_density(layers * 0.999, mass, area) / 1000.0 - 1 / 0.999) < 5e-5
 
 
 def test_ob3b_release():

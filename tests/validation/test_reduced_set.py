@@ -56,6 +56,11 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                              "in 10 b/V at b/dx = 10 (issue 7)",
         "flux left outlet": "+2.35 % of Q/2 over the last 10 b/V (+1.7 % before the "
                             "re-sort change; see the right outlet; issue 7)"},
+    "OB-8-OUT-p-10": {
+        "stagnation Cp": "1.018 on an Intel Xeon, 0.940 on an AMD Zen 3 with the same code: "
+                         "the first-layer pressure at b/dx = 10 moves by 8 % with the "
+                         "rounding of the host's SIMD sums (tolerance 5 %); the plate "
+                         "reaction and the outlet fluxes still have to pass (issue 7)"},
     "C-3-base-200": {"rho*L plateau": "-3.9 %: start-up heating at the contact, no "
                                       "artificial conductivity (issue 3)"},
 }

@@ -160,3 +160,19 @@ def test_state_fingerprint_sees_one_bit_and_ignores_inactive_rows():
     assert state_digest(st) == d0
     st.v[1, 2] = np.nextafter(st.v[1, 2], 2.0)
     assert state_digest(st) != d0
+
+
+def test_fingerprint_file_keeps_one_set_per_cpu(tmp_path, capsys):
+    """A flat file of one machine reads as the legacy CPU's set; a host without its own set
+    is told to save one, and nothing is run."""
+    import json
+
+    from radsph.validation import fingerprint as fp
+
+    flat = tmp_path / "fp.json"
+    flat.write_text(json.dumps({"C-1 base 10 100": "ab"}))
+    assert fp.load(flat) == {fp.LEGACY_CPU: {"C-1 base 10 100": "ab"}}
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps({"no-such-cpu": {"C-1 base 10 100": "ab"}}))
+    assert fp.main(["compare", str(other)]) == 1
+    assert "holds no digests for this CPU" in capsys.readouterr().out

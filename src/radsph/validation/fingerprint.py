@@ -8,7 +8,13 @@ every particle's final x, v, rho, eint and force.  ``save`` writes the digests t
 whether the state is identical.  A change that leaves every deck identical leaves the
 saved validation runs valid; that is the evidence a restamp of their solver digest needs
 (records.py).  Results are bit-identical for any thread count (tests/core), so the digests
-do not depend on it either.  About 45 s on the 2-core machine.
+do not depend on it either.  They do depend on the processor: Numba compiles for the host
+CPU, and the SIMD width it picks sets the order of the reassociated neighbour sums
+(physics/kernel.py FASTMATH), so two CPU models agree only to the last bits (session 11:
+an AMD Zen 3 machine reproduced three of the five digests an Intel Xeon had saved).  The
+file therefore keeps one set of digests per LLVM CPU name, and ``compare`` uses the set of
+the host; a host without its own set must first ``save`` one from the baseline commit.
+About 45 s on the 2-core machine.
 """
 
 from __future__ import annotations
@@ -59,24 +65,52 @@ def fingerprints() -> dict[str, str]:
     return out
 
 
+def host_cpu() -> str:
+    """LLVM's name of this processor (the target Numba compiles for), e.g. ``znver3``."""
+    import llvmlite.binding as llvm
+
+    return str(llvm.get_host_cpu_name())
+
+
+# the flat file of sessions 8-10 held the digests of one Intel Xeon machine
+LEGACY_CPU = "intel-xeon (sessions 8-10)"
+
+
+def load(path: Path) -> dict[str, dict[str, str]]:
+    """``{cpu: {deck: digest}}`` from ``path`` (a flat legacy file: one CPU)."""
+    if not path.is_file():
+        return {}
+    data = json.loads(path.read_text())
+    if data and all(isinstance(v, str) for v in data.values()):
+        return {LEGACY_CPU: data}
+    return data
+
+
 def main(argv: list[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     if not args or args[0] not in ("save", "compare"):
         print(__doc__.splitlines()[0])
         return 2
     path = Path(args[1]) if len(args) > 1 else DEFAULT_FILE
+    cpu = host_cpu()
+    saved = load(path)
+    if args[0] == "compare" and cpu not in saved:
+        print(f"{path} holds no digests for this CPU ({cpu}; it has: "
+              f"{', '.join(saved) or 'none'}): digests are compared on one CPU model only. "
+              f"Run 'save' from the baseline commit on this machine first.")
+        return 1
     now = fingerprints()
     if args[0] == "save":
-        path.write_text(json.dumps(now, indent=1) + "\n")
-        print(f"{len(now)} fingerprints written to {path}")
+        saved[cpu] = now
+        path.write_text(json.dumps(saved, indent=1, sort_keys=True) + "\n")
+        print(f"{len(now)} fingerprints for CPU {cpu} written to {path}")
         return 0
-    saved = json.loads(path.read_text())
     same = 0
     for key, digest in now.items():
-        ok = saved.get(key) == digest
+        ok = saved[cpu].get(key) == digest
         same += ok
         print(f"{key:24s} {'identical' if ok else 'DIFFERENT'}")
-    print(f"{same} of {len(now)} decks identical to {path}")
+    print(f"{same} of {len(now)} decks identical to {path} (CPU {cpu})")
     return 0 if same == len(now) else 1
 
 

@@ -21,6 +21,17 @@ Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
   0.32 ms late against f L / s (1.03-1.72 ms late against (f L - Dist) / s).  Between
   particles, the front moves by rho0 / (rho1 - rho0) = 11 times any mass offset at the
   inlet (half a particle per segment is 5.5 dx).
+  Session 11: with Order -1 (sessions 4-10) the front was 5-8 mm behind s t at every
+  resolution (tolerance 3.4 mm at 800) because the plateau's particles stood about 5e-4
+  closer than rho1 says, while their continuity density was rho1 to within 3e-4.  The
+  cause is the uncorrected gradient: on this lattice its moment sum
+  sum_j V_j (x_j - x_i) dW/dx_i is 0.9955 at rest and 0.988 compressed to rho1, so div v
+  misses about 1 % of the compression.  With Order 1 (``ORDER_3A``), which is exact for a
+  linear velocity, the spacing and continuity densities agree to 1e-6 at 400 and 800,
+  both rho1 to 3e-5, and every row passes (front 0.4 / 3.0 / 1.3 mm from s t at
+  200 / 400 / 800).  The info row "rho1 from the particle
+  spacing" reports that density and the lag it implies by the same mass balance,
+  eps rho1 / (rho1 - rho0) x_s (validation/FINDINGS.md).
 * **3b** outlet pressure release: water at rest, OUT-p at x = L with p_out = -0.01 rho0 c0^2,
   end plane at x = 0.  The exit velocity for the deck EOS is the Riemann invariant
   u = int c/rho d rho = 0.10048 m/s (Tait: 0.10208, linear acoustics 0.1): with Tait the
@@ -88,6 +99,14 @@ PROBES = (0.25, 0.5, 0.75)
 # imposes P_BACK_3B + P_OUT: 1.5x the release, so that the released fluid stays in
 # compression (module docstring)
 P_BACK_3B = -1.5 * P_OUT
+# 3a: kernel correction Order 1.  With Order -1 the gradient's moment sum on the column's
+# lattice is 0.9955 (0.988 compressed to rho1), so div v, hence the continuity density,
+# follows the particles' compression by about 1 % too little; behind the shock the
+# particles then stand 5e-4 closer than rho1 says and the front lags by 12 x 5e-4 x_s,
+# 5-8 mm (module docstring, session 11).  Order 1 makes the gradient exact for linear
+# fields.  3b keeps Order -1: Order 1 moves its exit velocity by -1.2 % at every
+# resolution, no nearer the exact value.
+ORDER_3A = 1
 SUPERSONIC = dict(left=(1.0, 2.0, 1.0), right=(0.125, 0.0, 0.1), t=0.2)
 
 
@@ -111,7 +130,7 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
     b = CaseBuilder(NAME, f"{TITLE}, {variant}, L/dx = {resolution}", resolution, variant)
     if variant == "3a":
         rho1, p1, s = piston_shock(V_IN, eos())
-        b.add_part(1, "water", RHO0 * dx**3, eos(), 0.0, AV_SHOCK)
+        b.add_part(1, "water", RHO0 * dx**3, eos(), 0.0, AV_SHOCK, order=ORDER_3A)
         xyz = fluid_block(0.0, L, NC, dx, ny=NC)
         ids = b.add_particles(1, xyz)
         column_walls(b, NC * dx)
@@ -202,6 +221,20 @@ def reference(setup: dict | None = None) -> dict:
                 curves={k: dict(x=prof["x"], y=prof[k]) for k in ("rho", "u", "p", "e")})
 
 
+def spacing_density(x: np.ndarray, mass: np.ndarray, area: float) -> float:
+    """Density of the plateau from the particle positions alone [M L^-3]: the mass per
+    unit length over the section ``area``, with the length per particle the slope of a
+    straight-line fit of the sorted x against the particle count (the continuity
+    density of the particles is not tied to their spacing).  The line through the
+    staircase of a lattice's layers is biased by about 1 / layers^2 (2.3e-5 for 200
+    layers of 4)."""
+    if x.size < 8:
+        return np.nan
+    xs = np.sort(x)
+    slope = np.polyfit(np.arange(xs.size, dtype=float), xs, 1)[0]
+    return float(np.mean(mass) / (area * slope))
+
+
 def measure(result, setup: dict) -> dict:
     v = setup["variant"]
     if v == "3c":
@@ -219,6 +252,7 @@ def measure(result, setup: dict) -> dict:
         keep = (x > lo) & (x < hi) & (f["zone"] == 0)
         out["p1"] = float(np.mean(f["p"][keep])) if keep.any() else np.nan
         out["rho1"] = float(np.mean(f["rho"][keep])) if keep.any() else np.nan
+        out["rho1_spacing"] = spacing_density(x[keep], f["mass"][keep], (NC * setup["dx"]) ** 2)
         out["x_shock"] = mt.crossing(x, f["p"], 0.5 * setup["p1"], last=True)
         out["curves"]["p(x)"] = dict(x=x[order], y=f["p"][order], xlabel="x [m]",
                                      ylabel="p [Pa]")
@@ -253,6 +287,15 @@ def compare(measured: dict, ref: dict) -> list[mt.Row]:
             mt.abs_row("shock position [m]", ref["x_shock"], measured["x_shock"],
                        TOLERANCE["arrival_h"] * h * ref["s"] / ref["c0"],
                        "tolerance 2 h s / c0")]
+    if np.isfinite(measured.get("rho1_spacing", np.nan)):
+        # by Rankine-Hugoniot's mass balance the front stands at rho1 V t / (rho1 - rho0):
+        # a plateau denser than rho1 by a fraction eps holds the front back by
+        # eps rho1 / (rho1 - rho0) x_s (FINDINGS.md, OB-3a)
+        rk = measured["rho1_spacing"]
+        lag = (rk / ref["rho1"] - 1.0) * ref["rho1"] / (ref["rho1"] - RHO0) * ref["x_shock"]
+        rows.append(mt.Row("rho1 from the particle spacing", ref["rho1"], rk,
+                           abs(rk - ref["rho1"]) / ref["rho1"], np.nan, True, "rel",
+                           f"reported only; front lag it implies {lag * 1e3:.2f} mm"))
     for k, t_ref in ref["arrivals"].items():
         if k in measured.get("arrivals", {}):
             rows.append(mt.abs_row(f"arrival at {k} [s]", t_ref, measured["arrivals"][k],
