@@ -84,8 +84,8 @@ class Condition:
 
 def set_end_velocity(state, rows: np.ndarray, v_end: np.ndarray, dt12: float) -> float:
     """Make ``v + a DT12 = v_end`` on ``rows`` through their acceleration (or set ``v``
-    when ``DT12 = 0``); returns the kinetic-energy change ``m (|v_end|^2 - |u|^2)/2``
-    against the predicted ``u = v + a DT12``, which is external work."""
+    when ``DT12 = 0``); returns the work of the imposition, which is external work
+    (``_end_row``)."""
     return float(_end_velocity(state.v, state.a, state.mass, np.asarray(rows, np.int64),
                                np.ascontiguousarray(v_end, np.float64), float(dt12)))
 
@@ -93,12 +93,19 @@ def set_end_velocity(state, rows: np.ndarray, v_end: np.ndarray, dt12: float) ->
 @njit(cache=True, inline="always")
 def _end_row(v, a, mass, i, e0, e1, e2, dt12):
     """Row i ends the step at ``(e0, e1, e2)``: its acceleration becomes
-    ``(v_end - v)/DT12`` (or ``v = v_end`` when ``DT12 = 0``); returns the work
-    ``m (|v_end|^2 - |u|^2)/2`` against the predicted ``u = v + a DT12``."""
+    ``(v_end - v)/DT12`` (or ``v = v_end`` when ``DT12 = 0``).  Returns the work of the
+    imposition [energy]: its impulse ``m (v_end - u)``, against the predicted
+    ``u = v + a DT12``, times the mean velocity of the step ``(v + v_end)/2``.  That is
+    the work the leapfrog update books for any force, so the energy balance of the listing
+    closes: the kinetic-energy change ``m (|v_end|^2 - |u|^2)/2`` alone would miss
+    ``m a.(u - v_end) DT12 / 2``, which is large where the imposed rows take large and
+    opposite pair forces (an inlet zone next to its injection surface: OB-3a's listing
+    showed an energy error of 62 % at L/dx = 200 and 19 % at 800)."""
     u0 = v[i, 0] + a[i, 0] * dt12
     u1 = v[i, 1] + a[i, 1] * dt12
     u2 = v[i, 2] + a[i, 2] * dt12
-    work = 0.5 * mass[i] * ((e0 * e0 + e1 * e1) + e2 * e2 - ((u0 * u0 + u1 * u1) + u2 * u2))
+    work = 0.5 * mass[i] * (((e0 - u0) * (v[i, 0] + e0) + (e1 - u1) * (v[i, 1] + e1))
+                            + (e2 - u2) * (v[i, 2] + e2))
     if dt12 > 0.0:
         a[i, 0] = (e0 - v[i, 0]) / dt12
         a[i, 1] = (e1 - v[i, 1]) / dt12
