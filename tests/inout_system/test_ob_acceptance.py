@@ -58,6 +58,22 @@ def test_ob3a_impulsive_inlet_pressure_plateau_within_2_percent(tmp_path):
     assert row.passed, row
 
 
+@pytest.mark.parametrize("order, bound", [(1, 2e-4), (-1, None)])
+def test_ob3a_particle_spacing_follows_the_density_with_order_1(tmp_path, monkeypatch,
+                                                                order, bound):
+    """Behind the shock, the density the particles' spacing gives equals rho1 within
+    2e-4 with Order 1 (6.9e-5 at L/dx = 200).  With Order -1 the uncorrected gradient
+    misses about 1 % of the compression, the particles stand more than 3e-4 closer than
+    rho1 says, and the front lags (validation/FINDINGS.md, OB-3a)."""
+    monkeypatch.setattr(ob3_waves, "ORDER_3A", order)
+    _, measured, rows = run_validation(ob3_waves, tmp_path, 200, "3a")
+    err = rows["rho1 from the particle spacing"].error
+    if bound is not None:
+        assert err < bound, err
+    else:
+        assert err > 3e-4, err
+
+
 @pytest.mark.parametrize("variant", ["lc1", "lc10"])
 def test_ob4_nrf_reflection_ratio_within_0_02_of_the_table(tmp_path, variant):
     _, measured, rows = run_validation(ob4_nrf, tmp_path, 10, variant)
