@@ -58,9 +58,9 @@ def test_ob3a_impulsive_inlet_pressure_plateau_within_2_percent(tmp_path):
     assert row.passed, row
 
 
-@pytest.mark.parametrize("order, bound", [(1, 2e-4), (-1, None)])
+@pytest.mark.parametrize("order, lo, hi", [(1, 0.0, 2e-4), (-1, 3e-4, np.inf)])
 def test_ob3a_particle_spacing_follows_the_density_with_order_1(tmp_path, monkeypatch,
-                                                                order, bound):
+                                                                order, lo, hi):
     """Behind the shock, the density the particles' spacing gives equals rho1 within
     2e-4 with Order 1 (6.9e-5 at L/dx = 200).  With Order -1 the uncorrected gradient
     misses about 1 % of the compression, the particles stand more than 3e-4 closer than
@@ -68,10 +68,7 @@ def test_ob3a_particle_spacing_follows_the_density_with_order_1(tmp_path, monkey
     monkeypatch.setattr(ob3_waves, "ORDER_3A", order)
     _, measured, rows = run_validation(ob3_waves, tmp_path, 200, "3a")
     err = rows["rho1 from the particle spacing"].error
-    if bound is not None:
-        assert err < bound, err
-    else:
-        assert err > 3e-4, err
+    assert lo <= err < hi, err
 
 
 @pytest.mark.parametrize("variant", ["lc1", "lc10"])

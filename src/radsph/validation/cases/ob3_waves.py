@@ -99,13 +99,9 @@ PROBES = (0.25, 0.5, 0.75)
 # imposes P_BACK_3B + P_OUT: 1.5x the release, so that the released fluid stays in
 # compression (module docstring)
 P_BACK_3B = -1.5 * P_OUT
-# 3a: kernel correction Order 1.  With Order -1 the gradient's moment sum on the column's
-# lattice is 0.9955 (0.988 compressed to rho1), so div v, hence the continuity density,
-# follows the particles' compression by about 1 % too little; behind the shock the
-# particles then stand 5e-4 closer than rho1 says and the front lags by 12 x 5e-4 x_s,
-# 5-8 mm (module docstring, session 11).  Order 1 makes the gradient exact for linear
-# fields.  3b keeps Order -1: Order 1 moves its exit velocity by -1.2 % at every
-# resolution, no nearer the exact value.
+# 3a: kernel correction Order 1, exact for a linear velocity (Order -1 lets the front lag:
+# module docstring, session 11).  3b keeps Order -1: Order 1 moves its exit velocity by
+# -1.2 % at every resolution, no nearer the exact value.
 ORDER_3A = 1
 SUPERSONIC = dict(left=(1.0, 2.0, 1.0), right=(0.125, 0.0, 0.1), t=0.2)
 
@@ -292,7 +288,7 @@ def compare(measured: dict, ref: dict) -> list[mt.Row]:
         # a plateau denser than rho1 by a fraction eps holds the front back by
         # eps rho1 / (rho1 - rho0) x_s (FINDINGS.md, OB-3a)
         rk = measured["rho1_spacing"]
-        lag = (rk / ref["rho1"] - 1.0) * ref["rho1"] / (ref["rho1"] - RHO0) * ref["x_shock"]
+        lag = (rk - ref["rho1"]) / (ref["rho1"] - RHO0) * ref["x_shock"]
         rows.append(mt.Row("rho1 from the particle spacing", ref["rho1"], rk,
                            abs(rk - ref["rho1"]) / ref["rho1"], np.nan, True, "rel",
                            f"reported only; front lag it implies {lag * 1e3:.2f} mm"))
