@@ -73,7 +73,7 @@ def test_ob3a_particle_spacing_follows_the_density_with_order_1(tmp_path, monkey
 
 @pytest.mark.parametrize("variant", ["lc1", "lc10"])
 def test_ob4_nrf_reflection_ratio_within_0_02_of_the_table(tmp_path, variant):
-    _, measured, rows = run_validation(ob4_nrf, tmp_path, 10, variant)
+    _, measured, rows = run_validation(ob4_nrf, tmp_path, 20, variant)
     (row,) = rows.values()
     assert row.tolerance == 0.02 and row.passed, row
 

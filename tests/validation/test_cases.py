@@ -233,7 +233,7 @@ def test_ob4_pulse_function_is_the_simple_wave():
     blocks = read_deck(text)
     v = np.array([[float(a) for a in cut(ln, [20, 20])] for ln in blocks["/FUNCT/1"][1:]])
     r = np.array([[float(a) for a in cut(ln, [20, 20])] for ln in blocks["/FUNCT/2"][1:]])
-    assert v[:, 1].max() == pytest.approx(1e-3 * ob4_nrf.C0)
+    assert v[:, 1].max() == pytest.approx(1e-4 * ob4_nrf.C0)
     assert np.allclose(r[:, 1], ob4_nrf.RHO0 * (1 + v[:, 1] / ob4_nrf.C0))
     assert b.meta["lc"] == pytest.approx(ob4_nrf.SIGMA)
 
