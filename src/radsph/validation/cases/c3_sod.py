@@ -31,6 +31,13 @@ with Order -1 the error is still +0.67 % at N_L = 200 (p* +29 %), so the correct
 not its only source.  Neither does the shock's lead (+0.0069, +0.0045,
 +0.0051 m) nor L1(rho) (0.0157, 0.0118, 0.0141).
 
+Session 12: the energy error is a first-order time error (N_L = 200: +0.81 / +0.42 /
++0.19 % at DTFAC 0.9 / 0.45 / 0.225; 400: +0.20 % at 0.225), and it is what puts the shock
+ahead (+6.9 / +5.0 / +2.4 mm; +1.6 mm at 400 with 0.225, where L1(rho) = 0.0100).  With
+the small step the star state is low instead, p* -4.9 % / -2.8 % and rho*L -8.5 % /
+-4.9 % at 200 / 400: a spatial error that the time error partly cancels at DTFAC 0.9
+(validation/FINDINGS.md, C-3).
+
 Resolution = number of left rows N_L = 0.5 / dx (the README's "400 left particles" is
 N_L = 400).  Reference: ``data/analytic/sod_exact_t0.2.csv``; star state p* = 0.30313,
 u* = 0.92745, rho*L = 0.42632, rho*R = 0.26557 (Toro Table 4.3), recomputed by
