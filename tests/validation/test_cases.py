@@ -269,3 +269,16 @@ def test_ob3b_column_stays_in_compression_and_the_report_says_so():
     assert p_a + ob3_waves.P_OUT > 0.0
     assert "ambient p=1500" in setup_line(meta)
     assert "ambient" not in setup_line(ob3_waves.build(200, "3a").meta)
+
+
+def test_ob3c_dt_variant_writes_its_time_step_factor_and_nothing_else(tmp_path):
+    """3c-dt0.225 is 3c with /DT 0.225 in the engine deck: the starter decks are the same,
+    the engine deck reads back DTFAC = 0.225, and plain 3c keeps the default."""
+    import radsph
+
+    ob3_waves.write_deck(tmp_path / "dt", 200, "3c-dt0.225")
+    ob3_waves.write_deck(tmp_path / "plain", 200, "3c")
+    starter = [(tmp_path / k / "ROOT_0000.rad").read_text().splitlines() for k in ("dt", "plain")]
+    assert [ln for ln in starter[0] if "3c" not in ln] == [ln for ln in starter[1] if "3c" not in ln]
+    assert radsph.read_deck(str(tmp_path / "dt" / "ROOT_0000.rad")).engine.DTFAC == 0.225
+    assert radsph.read_deck(str(tmp_path / "plain" / "ROOT_0000.rad")).engine.DTFAC == 0.9

@@ -56,9 +56,19 @@ Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
   inlet zone [0, Dist) starts filled with part-1 particles at the inlet state (velocity 2 by
   ``/INIVEL``), the gas of part 2 starts at x0 = Dist, so the Riemann fan is centred at x0.
   Reference ``data/analytic/inlet_supersonic_riemann_t0.2.csv`` shifted by x0.
+* **3c-dt0.225** (--long only): 3c with the time-step scale factor DTFAC = 0.225 in the
+  engine deck's ``/DT`` instead of the default 0.9.  Session 12: the listing's energy error
+  of 3c, +0.9 % at every resolution, is a first-order time error of the scheme in the
+  shock (C-3: +0.81 / +0.42 / +0.19 % at DTFAC 0.9 / 0.45 / 0.225), and so is most of
+  3c's error: at L/dx = 400 with 0.225, p* +0.87 %, rho*R +0.45 %, shock 0.4 mm from the
+  exact position, energy error +0.19 % (a script; +3.1 %, +2.6 %, +0.90 % with 0.9).
+  The variant shows that the inlet's rho/E/Vn triple is right once the time error is
+  small; 3c keeps the default that users run with.
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
@@ -85,9 +95,10 @@ from radsph.validation.references import (
 NAME = "OB-3"
 TITLE = "One-dimensional waves through inlet and outlet"
 RESOLUTIONS = {"default": (200,), "long": (200, 400, 800)}  # L / dx
-VARIANTS = {"default": ("3a", "3b", "3c"), "long": ("3a", "3b", "3c")}
+VARIANTS = {"default": ("3a", "3b", "3c"), "long": ("3a", "3b", "3c", "3c-dt0.225")}
 EXACT = True
-CONVERGENCE = {"3a": "p1 plateau", "3b": "exit velocity", "3c": "L1(rho)"}
+CONVERGENCE = {"3a": "p1 plateau", "3b": "exit velocity", "3c": "L1(rho)",
+               "3c-dt0.225": "L1(rho)"}
 RHO0, C0, L = 1000.0, 10.0, 1.0
 V_IN = 1.0
 P_OUT = -0.01 * RHO0 * C0**2
@@ -104,6 +115,9 @@ P_BACK_3B = -1.5 * P_OUT
 # -1.2 % at every resolution, no nearer the exact value.
 ORDER_3A = 1
 SUPERSONIC = dict(left=(1.0, 2.0, 1.0), right=(0.125, 0.0, 0.1), t=0.2)
+# time-step scale factor (/DT) of the 3c variant that shows the scheme's time error: the
+# energy the shock gains falls like DTFAC (module docstring, session 12)
+DTFAC_OF = {"3c-dt0.225": 0.225}
 
 
 def eos():
@@ -158,7 +172,7 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
         dt = estimate_dt(h, C0, AV_WATER)
         b.finish(tstop, dt_th=max(dt, tstop / 1000), dt_est=dt, dx=dx, h=h, c0=C0, L=L,
                  probes=probes, p_out=P_OUT, rho_out=rho_out, u_exit=u)
-    elif variant == "3c":
+    elif variant in ("3c", "3c-dt0.225"):
         left, right, T = SUPERSONIC["left"], SUPERSONIC["right"], SUPERSONIC["t"]
         x0 = DIST_FACTOR * h
         c3_sod.gas_column(b, dx, (0.0, 0.0), (x0, L), left, right)
@@ -173,17 +187,23 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
         b.add_inlet(1, column_section(0.0, 4, dx), (1.0, 0.0, 0.0), dx, DIST_FACTOR * h, fct,
                     left[0], energy=energy, vn_max=left[1])
         b.add_reserve(1, RESERVE_MARGIN * 16 * left[1] * T / dx + 16)
-        dt = estimate_dt(h, 1.6, AV_SHOCK)
+        dt = estimate_dt(h, 1.6, AV_SHOCK, dtfac=DTFAC_OF.get(variant, 0.9))
         n_now = sum(len(v) for v in b.particles.values())
         b.finish(T, dt_th=T / 200, dt_est=dt, n_max=n_now + int(16 * left[1] * T / dx),
-                 dx=dx, h=h, c0=float(np.sqrt(1.4)), L=L, x0=n0 * dx)
+                 dx=dx, h=h, c0=float(np.sqrt(1.4)), L=L, x0=n0 * dx,
+                 dtfac=DTFAC_OF.get(variant, 0.9))
     else:
-        raise ValueError(f"OB-3 variant is 3a, 3b or 3c, not {variant!r}")
+        raise ValueError(f"OB-3 variant is 3a, 3b, 3c or 3c-dt0.225, not {variant!r}")
     return b
 
 
 def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant: str = "3a"):
-    return build(resolution, variant).write(folder)
+    deck = build(resolution, variant).write(folder)
+    if variant in DTFAC_OF:   # the time-step scale factor goes into the engine deck
+        engine = Path(folder) / "ROOT_0001.rad"
+        text = engine.read_text()
+        engine.write_text(text.replace("/END", f"/DT\n{DTFAC_OF[variant]!r} 0.0\n/END"))
+    return deck
 
 
 def reference(setup: dict | None = None) -> dict:
@@ -233,7 +253,7 @@ def spacing_density(x: np.ndarray, mass: np.ndarray, area: float) -> float:
 
 def measure(result, setup: dict) -> dict:
     v = setup["variant"]
-    if v == "3c":
+    if v.startswith("3c"):
         out = c3_sod.riemann_measure(result, setup["x0"], L, setup["dx"])
         out["variant"] = v
         return out
@@ -273,7 +293,7 @@ def measure(result, setup: dict) -> dict:
 
 def compare(measured: dict, ref: dict) -> list[mt.Row]:
     v = ref["variant"]
-    if v == "3c":
+    if v.startswith("3c"):
         return c3_sod.compare_riemann(measured, ref, None)
     if v == "3b":
         return [mt.rel_row("exit velocity", ref["u"], measured["u"], TOLERANCE["exit velocity"])]

@@ -73,6 +73,16 @@ default h and ten times fewer at 1.3 dx, where that lattice is least unstable
 0.0364 at H/dx = 10 / 12 / 20 (0.077 / 0.078 / 0.071 at the default h): order 0.90 between
 12 and 20; u_c 1.417 / 1.433 / 1.461.  dp/dx gets worse: -2028 / -2959 / -3080 Pa/m
 (-15 / +23 / +28 %; -2443, +1.8 %, at 20 with the default h).
+
+Session 12: the SPH pressure force is not spread evenly across the channel.  Over the
+frames of the last L/U at H/dx = 10 it is 10,300 and 9,500 N/m^3 on the two wall rows and
+240-280 on the centre rows, for a mean of 3,000 (the measured slope): the sheared
+arrangement's zeroth moment sum_j V_j dW/dx_i is -0.95 1/m on the wall rows and +0.33 in
+the centre, so the absolute pressure pushes the wall rows forward and the core back, and
+the pressure differences add to it on the wall rows.  The wall rows run at 1.5 times the
+exact velocity and their shear sets the gradient (validation/FINDINGS.md, OB-5).  Order 1
+runs through at 10 but overcorrects (wall rows 0.86 of exact, dp/dx +77 %).  --long now
+adds H/dx = 40 (the README's resolution for the profile tolerance).
 """
 
 from __future__ import annotations
@@ -94,9 +104,10 @@ from radsph.validation.references import water_eos
 
 NAME = "OB-5"
 TITLE = "Poiseuille flow with inlet and outlet"
-# H / dx.  The README asks for 20, 40, 80; H/dx = 40 alone is about 6 h on the 2-core
-# machine, so --long runs 12 and 20, both on the 8 H channel (the order is read between them).
-RESOLUTIONS = {"default": (10,), "long": (12, 20)}
+# H / dx.  The README asks for 20, 40, 80 and states the profile tolerance at 40; --long
+# runs 12, 20 and 40 on the 8 H channel (40: about 1.5 h on the 2-core machine; 80 would
+# be 8 times that).
+RESOLUTIONS = {"default": (10,), "long": (12, 20, 40)}
 # smoothing length over dx written in /PROP/SPH (None: blank, the Radioss default 1.12 dx);
 # 1.3: the least unstable h of the cubic lattice under pressure (session 8, docstring)
 H_OVER_DX = 1.3
