@@ -278,7 +278,8 @@ def test_ob3c_dt_variant_writes_its_time_step_factor_and_nothing_else(tmp_path):
 
     ob3_waves.write_deck(tmp_path / "dt", 200, "3c-dt0.225")
     ob3_waves.write_deck(tmp_path / "plain", 200, "3c")
-    starter = [(tmp_path / k / "ROOT_0000.rad").read_text().splitlines() for k in ("dt", "plain")]
-    assert [ln for ln in starter[0] if "3c" not in ln] == [ln for ln in starter[1] if "3c" not in ln]
+    dt, plain = ([ln for ln in (tmp_path / k / "ROOT_0000.rad").read_text().splitlines()
+                  if "3c" not in ln] for k in ("dt", "plain"))
+    assert dt == plain
     assert radsph.read_deck(str(tmp_path / "dt" / "ROOT_0000.rad")).engine.DTFAC == 0.225
     assert radsph.read_deck(str(tmp_path / "plain" / "ROOT_0000.rad")).engine.DTFAC == 0.9
