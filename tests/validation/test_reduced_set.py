@@ -43,10 +43,11 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
     "OB-8-OUT-c-10": {
-        "force per unit width [N/m]": "+12.5 %, the plate reaction over the last 10 b/V "
-                                      "at b/dx = 10: before the OUT-c outlets the sheet "
-                                      "slows and splashes, water piles up on the plate "
-                                      "(validation/OB-8.png); issue 7",
+        "force per unit width [N/m]": "+12.5 % on an Intel Xeon, +28.9 % on an AMD Zen 3 "
+                                      "with the same code: the plate reaction over the "
+                                      "last 10 b/V at b/dx = 10; before the OUT-c outlets "
+                                      "the sheet slows and splashes, water piles up on the "
+                                      "plate (validation/FINDINGS.md, OB-8); issue 7",
         "stagnation Cp": "1.051 (0.940 before the re-sort test per neighbourhood, which "
                          "changes only the rounding; tolerance 0.95-1.05): at the limit "
                          "at b/dx = 10 (issue 7)",
