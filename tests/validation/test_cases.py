@@ -271,15 +271,24 @@ def test_ob3b_column_stays_in_compression_and_the_report_says_so():
     assert "ambient" not in setup_line(ob3_waves.build(200, "3a").meta)
 
 
-def test_ob3c_dt_variant_writes_its_time_step_factor_and_nothing_else(tmp_path):
-    """3c-dt0.225 is 3c with /DT 0.225 in the engine deck: the starter decks are the same,
-    the engine deck reads back DTFAC = 0.225, and plain 3c keeps the default."""
+@pytest.mark.parametrize("module, dt_variant, plain, marker", [
+    ("ob3_waves", "3c-dt0.225", "3c", "3c"),     # the title names the variant
+    ("c3_sod", "dt0.225", None, None),
+])
+def test_dt_variant_writes_its_time_step_factor_and_nothing_else(tmp_path, module, dt_variant,
+                                                                 plain, marker):
+    """A DTFAC variant is its plain deck with /DT 0.225 in the engine deck: the starter decks
+    are the same (but for the title), the engine deck reads back DTFAC = 0.225, and the plain
+    variant keeps the default 0.9."""
+    import importlib
+
     import radsph
 
-    ob3_waves.write_deck(tmp_path / "dt", 200, "3c-dt0.225")
-    ob3_waves.write_deck(tmp_path / "plain", 200, "3c")
-    dt, plain = ([ln for ln in (tmp_path / k / "ROOT_0000.rad").read_text().splitlines()
-                  if "3c" not in ln] for k in ("dt", "plain"))
-    assert dt == plain
+    mod = importlib.import_module(f"radsph.validation.cases.{module}")
+    mod.write_deck(tmp_path / "dt", 200, dt_variant)
+    mod.write_deck(tmp_path / "plain", 200, plain)
+    dt, base = ([ln for ln in (tmp_path / k / "ROOT_0000.rad").read_text().splitlines()
+                 if marker is None or marker not in ln] for k in ("dt", "plain"))
+    assert dt == base
     assert radsph.read_deck(str(tmp_path / "dt" / "ROOT_0000.rad")).engine.DTFAC == 0.225
     assert radsph.read_deck(str(tmp_path / "plain" / "ROOT_0000.rad")).engine.DTFAC == 0.9

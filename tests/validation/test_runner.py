@@ -66,7 +66,8 @@ def test_observed_order_between_the_two_finest():
 
 def test_plan_and_command(tmp_path, monkeypatch):
     assert runner.plan(c3_sod, long=False) == [(None, 200)]
-    assert [r for _, r in runner.plan(c3_sod, long=True)] == [200, 400, 800]
+    assert runner.plan(c3_sod, long=True) == [(v, r) for v in (None, "dt0.225")
+                                              for r in (200, 400, 800)]
     seen = {}
 
     def fake_validate(names, long, out, threads, reuse, resolutions):

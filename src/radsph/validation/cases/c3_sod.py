@@ -36,7 +36,9 @@ Session 12: the energy error is a first-order time error (N_L = 200: +0.81 / +0.
 ahead (+6.9 / +5.0 / +2.4 mm; +1.6 mm at 400 with 0.225, where L1(rho) = 0.0100).  With
 the small step the star state is low instead, p* -4.9 % / -2.8 % and rho*L -8.5 % /
 -4.9 % at 200 / 400: a spatial error that the time error partly cancels at DTFAC 0.9
-(validation/FINDINGS.md, C-3).
+(validation/FINDINGS.md, C-3).  The long set has the variant ``dt0.225``: the same decks
+with DTFAC 0.225 in the engine deck's ``/DT`` (scripts at N_L = 800: p* -1.9 %, rho*L
+-3.0 %, shock 1.2 mm ahead, L1(rho) 0.0084, energy +0.23 %).
 
 Resolution = number of left rows N_L = 0.5 / dx (the README's "400 left particles" is
 N_L = 400).  Reference: ``data/analytic/sod_exact_t0.2.csv``; star state p* = 0.30313,
@@ -45,6 +47,8 @@ u* = 0.92745, rho*L = 0.42632, rho*R = 0.26557 (Toro Table 4.3), recomputed by
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
@@ -56,7 +60,7 @@ from radsph.validation.references import ideal_gas_eos, riemann_profile, riemann
 NAME = "C-3"
 TITLE = "Sod shock tube"
 RESOLUTIONS = {"default": (200,), "long": (200, 400, 800)}  # left rows N_L
-VARIANTS = {"default": (None,), "long": (None,)}
+VARIANTS = {"default": (None,), "long": (None, "dt0.225")}
 EXACT = True
 CONVERGENCE = "L1(rho)"
 GAMMA = 1.4
@@ -65,6 +69,9 @@ X0, TEND = 0.5, 0.2
 WAVES = dict(head=0.2634, tail=0.4860, contact=0.6855, shock=0.8504)
 TOLERANCE = {"plateau": 0.02, "shock_h": 2.0, "L1(rho)": 1e-2}
 ORDER = 1  # kernel correction of both gases (module docstring)
+# time-step scale factor (/DT) per variant: dt0.225 shows the scheme's time error
+# (module docstring, session 12); the base variant keeps the default 0.9
+DTFAC_OF = {"dt0.225": 0.225}
 
 
 def gas_column(b: CaseBuilder, dx: float, x_left: tuple[float, float],
@@ -92,14 +99,24 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     b.add_plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), "SLIDE", "end x=0")
     b.add_plane((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), "SLIDE", "end x=1")
     h = 2 ** (1 / 6) * dx
-    dt = estimate_dt(h, 1.4, AV_SHOCK)
+    dtfac = DTFAC_OF.get(variant, 0.9)
+    dt = estimate_dt(h, 1.4, AV_SHOCK, dtfac=dtfac)
     b.finish(TEND, dt_th=TEND / 200, dt_est=dt, dx=dx, h=h, c0=float(np.sqrt(GAMMA)),
-             x0=X0, t=TEND)
+             x0=X0, t=TEND, dtfac=dtfac)
     return b
 
 
 def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant=None):
-    return build(resolution, variant).write(folder)
+    deck = build(resolution, variant).write(folder)
+    if variant in DTFAC_OF:
+        engine_time_step(folder, DTFAC_OF[variant])
+    return deck
+
+
+def engine_time_step(folder, dtfac: float) -> None:
+    """Add ``/DT`` with the time-step scale factor ``dtfac`` to the engine deck."""
+    engine = Path(folder) / "ROOT_0001.rad"
+    engine.write_text(engine.read_text().replace("/END", f"/DT\n{float(dtfac)!r} 0.0\n/END"))
 
 
 def reference(setup: dict | None = None) -> dict:

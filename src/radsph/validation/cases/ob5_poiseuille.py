@@ -82,7 +82,10 @@ the centre, so the absolute pressure pushes the wall rows forward and the core b
 the pressure differences add to it on the wall rows.  The wall rows run at 1.5 times the
 exact velocity and their shear sets the gradient (validation/FINDINGS.md, OB-5).  Order 1
 runs through at 10 but overcorrects (wall rows 0.86 of exact, dp/dx +77 %).  --long now
-adds H/dx = 40 (the README's resolution for the profile tolerance).
+adds H/dx = 40 (the README's resolution for the profile tolerance): L2 0.0600 / 0.0356 /
+0.0306 and dp/dx +30 / +26 / +16 % at 12 / 20 / 40, order 0.22 between 20 and 40.  Beyond
+0.05 H from the walls the profiles at 20 and 40 agree to 1 %: a wall layer 0.2 H thick too
+fast, the core 2.5 % slow; it has converged to the wrong profile.
 """
 
 from __future__ import annotations
