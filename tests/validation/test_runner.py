@@ -120,6 +120,34 @@ def test_measure_digest_is_the_case_own_module_and_the_shared_ones():
     assert records.case_module_of(c3_sod) == "c3_sod.py"
 
 
+def test_measure_digest_holds_the_case_modules_a_case_imports(tmp_path, monkeypatch):
+    """OB-3 measures its Riemann states with C-3's functions: an edit of c3_sod.py makes
+    OB-3's saved runs stale, and leaves OB-4's valid."""
+    import shutil
+    from pathlib import Path
+
+    import radsph
+    from radsph.validation import records
+
+    names = [p.name for p in records.measure_files("ob3_waves.py")]
+    assert "c3_sod.py" in names and "ob3_waves.py" in names
+    assert "c3_sod.py" not in [p.name for p in records.measure_files("ob4_nrf.py")]
+
+    src = Path(radsph.__file__).resolve().parent
+    copy = tmp_path / "radsph"
+    shutil.copytree(src, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(radsph, "__file__", str(copy / "__init__.py"))
+    records.code_digests.cache_clear()
+    before = {c: records.code_digests(c)["measure"] for c in ("ob3_waves.py", "ob4_nrf.py")}
+    sod = copy / "validation" / "cases" / "c3_sod.py"
+    sod.write_text(sod.read_text() + "\nEDITED = 1\n")
+    records.code_digests.cache_clear()
+    after = {c: records.code_digests(c)["measure"] for c in ("ob3_waves.py", "ob4_nrf.py")}
+    records.code_digests.cache_clear()
+    assert after["ob3_waves.py"] != before["ob3_waves.py"]
+    assert after["ob4_nrf.py"] == before["ob4_nrf.py"]
+
+
 def test_code_digest_ignores_docstrings_and_comments(tmp_path):
     from radsph.validation.records import _code_of
 

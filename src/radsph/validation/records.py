@@ -73,6 +73,40 @@ def _solver_digest() -> str:
     return _digest_of(solver, root, versions)
 
 
+def _cases_imported_by(path: Path) -> set[str]:
+    """File names of the case modules that the case module ``path`` imports
+    (``from radsph.validation.cases import c3_sod`` -> ``c3_sod.py``), and theirs."""
+    package = "radsph.validation.cases"
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and node.module == package:
+            found.update(f"{a.name}.py" for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith(package + "."):
+            found.add(node.module.rsplit(".", 1)[-1] + ".py")
+        elif isinstance(node, ast.Import):
+            found.update(a.name.rsplit(".", 1)[-1] + ".py" for a in node.names
+                         if a.name.startswith(package + "."))
+    found.discard(path.name)
+    for name in sorted(found):
+        if (path.parent / name).is_file():
+            found |= _cases_imported_by(path.parent / name) - {path.name}
+    return found
+
+
+def measure_files(case_module: str) -> list[Path]:
+    """The files whose code decides what a case measures: the shared case modules
+    (``_*.py``), the case module ``case_module`` and every case module it imports
+    (OB-3 measures with C-3's Riemann functions), ``metrics.py`` and ``references.py``."""
+    import radsph
+
+    val = Path(radsph.__file__).resolve().parent / "validation"
+    cases = val / "cases"
+    own = {case_module} | _cases_imported_by(cases / case_module)
+    return (sorted(cases.glob("_*.py"))
+            + [cases / n for n in sorted(own) if not n.startswith("_")]
+            + [val / "metrics.py", val / "references.py"])
+
+
 @lru_cache(maxsize=None)
 def code_digests(case_module: str) -> dict:
     """``{"solver": ..., "measure": ...}`` of the installed radsph package for the case
@@ -80,11 +114,7 @@ def code_digests(case_module: str) -> dict:
     import radsph
 
     root = Path(radsph.__file__).resolve().parent
-    val = root / "validation"
-    cases = val / "cases"
-    measure = (sorted(cases.glob("_*.py")) + [cases / case_module, val / "metrics.py",
-                                              val / "references.py"])
-    return dict(solver=_solver_digest(), measure=_digest_of(measure, root))
+    return dict(solver=_solver_digest(), measure=_digest_of(measure_files(case_module), root))
 
 
 def case_module_of(mod) -> str:
