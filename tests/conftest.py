@@ -1,5 +1,22 @@
-"""Shared pytest configuration: the ``--long`` option enables long validation runs."""
+"""Shared pytest configuration.
+
+* ``--long`` enables the tests marked ``long`` (validation-size runs).
+* On a cold Numba cache (a fresh clone: CI), compiling the kernels takes several minutes
+  of one core.  The session therefore starts ``python -m radsph.validation.warmup`` in a
+  second process, which compiles them into the cache while this process runs the tests
+  that need no kernel (the deck reader's) first; a test that calls a kernel the warm-up
+  has already stored loads it instead of compiling it.  ``RADSPH_WARMUP=0`` turns it off.
+"""
+import os
+import subprocess
+import sys
+import tempfile
+
 import pytest
+
+# tests that need no compiled kernel, run first while the warm-up compiles
+KERNEL_FREE = ("tests/deck/", "tests/reliability/test_fuzz_reader.py", "tests/output/")
+_warmup = {}
 
 
 def pytest_addoption(parser):
@@ -7,7 +24,37 @@ def pytest_addoption(parser):
                      help="also run tests marked 'long' (validation-size runs)")
 
 
+def pytest_sessionstart(session):
+    if os.environ.get("RADSPH_WARMUP", "1") == "0" or hasattr(session.config, "workerinput"):
+        return
+    log = tempfile.NamedTemporaryFile("w", prefix="radsph-warmup-", suffix=".log",
+                                      delete=False)
+    _warmup["log"] = log
+    _warmup["proc"] = subprocess.Popen([sys.executable, "-m", "radsph.validation.warmup"],
+                                       stdout=log, stderr=subprocess.STDOUT)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    proc = _warmup.pop("proc", None)
+    if proc is None:
+        return
+    try:
+        proc.wait(timeout=120)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+    log = _warmup.pop("log")
+    log.close()
+    os.unlink(log.name)
+
+
 def pytest_collection_modifyitems(config, items):
+    def kernel_free(item):
+        path = item.nodeid.replace("\\", "/")
+        return any(path.startswith(p) or path.startswith(p.removeprefix("tests/"))
+                   for p in KERNEL_FREE)
+
+    items.sort(key=lambda item: not kernel_free(item))   # stable: the order within each
     if config.getoption("--long"):
         return
     skip_long = pytest.mark.skip(reason="long run: use --long")
