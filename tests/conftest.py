@@ -30,8 +30,25 @@ def pytest_sessionstart(session):
     log = tempfile.NamedTemporaryFile("w", prefix="radsph-warmup-", suffix=".log",
                                       delete=False)
     _warmup["log"] = log
-    _warmup["proc"] = subprocess.Popen([sys.executable, "-m", "radsph.validation.warmup"],
-                                       stdout=log, stderr=subprocess.STDOUT)
+    _warmup["decks"] = tempfile.TemporaryDirectory(prefix="radsph-warmup-decks-")
+    _warmup["proc"] = subprocess.Popen(
+        [sys.executable, "-m", "radsph.validation.warmup", *_wall_decks(_warmup["decks"].name)],
+        stdout=log, stderr=subprocess.STDOUT)
+
+
+def _wall_decks(folder):
+    """The walls tests' decks (shells, contact, rigid bodies), for the warm-up to compile."""
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent / "walls_system"))
+    try:
+        import decks
+    except ImportError:
+        return []
+    finally:
+        sys.path.pop(0)
+    return [str(make(Path(folder) / make.__name__)) for make in
+            (decks.column_on_floor, decks.square_duct, decks.jet_on_plate)]
 
 
 def pytest_sessionfinish(session, exitstatus):
@@ -46,6 +63,7 @@ def pytest_sessionfinish(session, exitstatus):
     log = _warmup.pop("log")
     log.close()
     os.unlink(log.name)
+    _warmup.pop("decks").cleanup()
 
 
 def pytest_collection_modifyitems(config, items):

@@ -26,7 +26,6 @@ from radsph.validation.cases._common import (
     load_setup,
 )
 from radsph.validation.references import water_eos
-from radsph.validation.runner import run_case
 
 
 def _run(deck, **kw):
@@ -227,17 +226,8 @@ def test_dam_break_front_validation_size(tmp_path):
 # --------------------------------------------------------------------------- C-3
 
 
-def test_sod_density_l1_error(tmp_path):
-    """C-3 at its stated (default) resolution N_L = 200: L1(rho) against
-    ``sod_exact_t0.2.csv`` below 5 % (the issue bound), and the star pressure within 5 %
-    (p* was +28 % with the raw kernel on the quasi-1-D lattice)."""
-    res = c3_sod.RESOLUTIONS["default"][0]
-    rec = run_case(c3_sod, res, None, tmp_path)
-    assert rec.status == "ok", rec.status
-    rows = {r.quantity: r for r in rec.rows}
-    assert rows["L1(rho)"].measured < 0.05
-    assert rows["p* plateau"].error < 0.05
-    assert rows["shock position"].passed
+# C-3 at N_L = 200 (L1(rho) <= 0.02, p* within 2 %, the shock within 2 h): the reduced set
+# (tests/validation/test_reduced_set.py) runs that deck and asserts those rows.
 
 
 # --------------------------------------------------------------------------- threads

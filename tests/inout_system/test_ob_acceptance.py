@@ -1,7 +1,10 @@
-"""Issue 4 acceptance on full solver runs: OB-1, OB-2, OB-3a, OB-4 (shared/cases/README.md).
+"""Issue 4 acceptance on full solver runs: OB-1, OB-3a, OB-4 (shared/cases/README.md).
 
 The decks are the validation builders' default (reduced) resolution; each run takes a few
-seconds to about 15 s on 2 cores.
+seconds to about 15 s on 2 cores.  The rows that the reduced validation set already
+asserts on the same decks (OB-2's injected mass, OB-3a's p1 plateau, OB-4's reflection
+ratios at sigma/dx = 20) are left to tests/validation/test_reduced_set.py, which fails
+when any of them fails.
 """
 
 from __future__ import annotations
@@ -9,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from radsph.validation.cases import ob1_plug_flow, ob2_filling, ob3_waves, ob4_nrf
+from radsph.validation.cases import ob1_plug_flow, ob3_waves, ob4_nrf
 
 from ._sim import run_validation, simulate, slope
 
@@ -45,19 +48,6 @@ def test_ob1_plug_flow_inlet_section_outlet_fluxes_agree_and_mass_is_constant(tm
     assert np.max(np.abs(m - m[0])) <= layer * (1 + 1e-9)
 
 
-def test_ob2_filling_injected_mass_within_half_percent_plus_one_layer(tmp_path):
-    _, measured, rows = run_validation(ob2_filling, tmp_path, 10, None)
-    row = rows["injected mass"]
-    assert row.passed, row
-
-
-def test_ob3a_impulsive_inlet_pressure_plateau_within_2_percent(tmp_path):
-    _, measured, rows = run_validation(ob3_waves, tmp_path, 200, "3a")
-    row = rows["p1 plateau"]
-    assert row.tolerance == 0.02
-    assert row.passed, row
-
-
 @pytest.mark.parametrize("order, lo, hi", [(1, 0.0, 2e-4), (-1, 3e-4, np.inf)])
 def test_ob3a_particle_spacing_follows_the_density_with_order_1(tmp_path, monkeypatch,
                                                                 order, lo, hi):
@@ -69,13 +59,6 @@ def test_ob3a_particle_spacing_follows_the_density_with_order_1(tmp_path, monkey
     _, measured, rows = run_validation(ob3_waves, tmp_path, 200, "3a")
     err = rows["rho1 from the particle spacing"].error
     assert lo <= err < hi, err
-
-
-@pytest.mark.parametrize("variant", ["lc1", "lc10"])
-def test_ob4_nrf_reflection_ratio_within_0_02_of_the_table(tmp_path, variant):
-    _, measured, rows = run_validation(ob4_nrf, tmp_path, 20, variant)
-    (row,) = rows.values()
-    assert row.tolerance == 0.02 and row.passed, row
 
 
 def test_ob4_closed_end_reflects_the_pulse_with_ratio_above_0_9(tmp_path):

@@ -25,13 +25,22 @@ ORDER = ("ob8_jet", "c3_sod", "c2_dam_break", "ob4_nrf", "ob3_waves", "ob2_filli
          "ob1_plug_flow", "ob5_poiseuille", "c1_hydrostatic")
 
 
-def warm(cycles: int = 3, modules=ORDER, log=None) -> float:
-    """Advance the coarse deck of each case in ``modules`` by ``cycles`` cycles (no
-    outputs); returns the wall time [s]."""
-    from importlib import import_module
-
+def _advance(deck, cycles: int, label: str, log) -> None:
     from radsph.cycle import Simulation
     from radsph.deck import read_deck
+
+    t1 = time.perf_counter()
+    sim = Simulation(read_deck(str(deck)), write_outputs=False)
+    for _ in range(cycles):
+        sim.step()
+    if log is not None:
+        print(f"{label}: {time.perf_counter() - t1:.1f} s", file=log, flush=True)
+
+
+def warm(cycles: int = 3, modules=ORDER, decks=(), log=None) -> float:
+    """Advance the coarse deck of each case in ``modules``, then each deck file of
+    ``decks``, by ``cycles`` cycles (no outputs); returns the wall time [s]."""
+    from importlib import import_module
 
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="radsph-warmup-") as tmp:
@@ -40,18 +49,16 @@ def warm(cycles: int = 3, modules=ORDER, log=None) -> float:
             for variant in mod.VARIANTS["default"]:
                 folder = Path(tmp) / f"{name}_{variant}"
                 deck = mod.write_deck(folder, mod.RESOLUTIONS["default"][0], variant)
-                t1 = time.perf_counter()
-                sim = Simulation(read_deck(str(deck)), write_outputs=False)
-                for _ in range(cycles):
-                    sim.step()
-                if log is not None:
-                    print(f"{mod.NAME} {variant or ''}: {time.perf_counter() - t1:.1f} s",
-                          file=log, flush=True)
+                _advance(deck, cycles, f"{mod.NAME} {variant or ''}", log)
+    for deck in decks:
+        _advance(deck, cycles, str(deck), log)
     return time.perf_counter() - t0
 
 
 def main(argv=None) -> int:
-    t = warm(log=sys.stdout)
+    """``python -m radsph.validation.warmup [DECK ...]``: the validation decks, then the
+    starter decks given (their kernels too: shells, contacts, rigid bodies)."""
+    t = warm(decks=sys.argv[1:] if argv is None else argv, log=sys.stdout)
     print(f"kernels compiled or loaded in {t:.1f} s")
     return 0
 
