@@ -4,8 +4,8 @@
 * On a cold Numba cache (a fresh clone: CI), compiling the kernels takes several minutes
   of one core.  The session therefore starts ``python -m radsph.validation.warmup`` in a
   second process, which compiles them into the cache while this process runs the tests
-  that need no kernel (the deck reader's) first; a test that calls a kernel the warm-up
-  has already stored loads it instead of compiling it.  ``RADSPH_WARMUP=0`` turns it off.
+  that need no kernel (the deck reader's) first; the first test that needs kernels waits
+  for it, and then loads them from the cache.  ``RADSPH_WARMUP=0`` turns it off.
 """
 import os
 import subprocess
@@ -24,8 +24,24 @@ def pytest_addoption(parser):
                      help="also run tests marked 'long' (validation-size runs)")
 
 
+def _cache_is_warm() -> bool:
+    """The main kernels have Numba cache indexes newer than their source (a warm cache:
+    nothing for the warm-up to do)."""
+    from pathlib import Path
+
+    import radsph
+
+    physics = Path(radsph.__file__).resolve().parent / "physics"
+    for name in ("forces", "density", "neighbours"):
+        src = physics / f"{name}.py"
+        index = list((physics / "__pycache__").glob(f"{name}.*.nbi"))
+        if not index or min(f.stat().st_mtime for f in index) < src.stat().st_mtime:
+            return False
+    return True
+
+
 def pytest_sessionstart(session):
-    if os.environ.get("RADSPH_WARMUP", "1") == "0" or hasattr(session.config, "workerinput"):
+    if os.environ.get("RADSPH_WARMUP", "1") == "0" or _cache_is_warm():
         return
     log = tempfile.NamedTemporaryFile("w", prefix="radsph-warmup-", suffix=".log",
                                       delete=False)
@@ -66,13 +82,25 @@ def pytest_sessionfinish(session, exitstatus):
     _warmup.pop("decks").cleanup()
 
 
-def pytest_collection_modifyitems(config, items):
-    def kernel_free(item):
-        path = item.nodeid.replace("\\", "/")
-        return any(path.startswith(p) or path.startswith(p.removeprefix("tests/"))
-                   for p in KERNEL_FREE)
+def _kernel_free(item) -> bool:
+    path = item.nodeid.replace("\\", "/")
+    return any(path.startswith(p) or path.startswith(p.removeprefix("tests/"))
+               for p in KERNEL_FREE)
 
-    items.sort(key=lambda item: not kernel_free(item))   # stable: the order within each
+
+def pytest_runtest_setup(item):
+    """The first test that needs kernels waits for the warm-up: two processes compiling
+    the same kernels side by side would each take one core for the same work."""
+    proc = _warmup.get("proc")
+    if proc is not None and proc.poll() is None and not _kernel_free(item):
+        try:
+            proc.wait(timeout=1200)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+
+
+def pytest_collection_modifyitems(config, items):
+    items.sort(key=lambda item: not _kernel_free(item))   # stable: the order within each
     if config.getoption("--long"):
         return
     skip_long = pytest.mark.skip(reason="long run: use --long")
