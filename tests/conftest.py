@@ -4,8 +4,10 @@
 * On a cold Numba cache (a fresh clone: CI), compiling the kernels takes several minutes
   of one core.  The session therefore starts ``python -m radsph.validation.warmup`` in a
   second process, which compiles them into the cache while this process runs the tests
-  that need no kernel (the deck reader's) first; the first test that needs kernels waits
-  for it, and then loads them from the cache.  ``RADSPH_WARMUP=0`` turns it off.
+  that need no kernel (the deck reader's) first; a test that calls a kernel the warm-up
+  has already stored loads it instead of compiling it.  ``RADSPH_WARMUP=0`` turns it off.
+  (Waiting for the warm-up before the first kernel test was slower: 935 s against 876 s
+  for a fresh clone's ``.ci/run``; the compile of one process uses one core.)
 """
 import os
 import subprocess
@@ -86,17 +88,6 @@ def _kernel_free(item) -> bool:
     path = item.nodeid.replace("\\", "/")
     return any(path.startswith(p) or path.startswith(p.removeprefix("tests/"))
                for p in KERNEL_FREE)
-
-
-def pytest_runtest_setup(item):
-    """The first test that needs kernels waits for the warm-up: two processes compiling
-    the same kernels side by side would each take one core for the same work."""
-    proc = _warmup.get("proc")
-    if proc is not None and proc.poll() is None and not _kernel_free(item):
-        try:
-            proc.wait(timeout=1200)
-        except subprocess.TimeoutExpired:
-            proc.kill()
 
 
 def pytest_collection_modifyitems(config, items):
