@@ -73,11 +73,13 @@ def pytest_sessionfinish(session, exitstatus):
     proc = _warmup.pop("proc", None)
     if proc is None:
         return
-    try:
-        proc.wait(timeout=120)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait()
+    if proc.poll() is None:   # a short run (a few test files): do not wait for it; the
+        proc.terminate()      # kernels it had stored stay in the cache
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
     log = _warmup.pop("log")
     log.close()
     os.unlink(log.name)
