@@ -13,6 +13,7 @@ import os
 import subprocess
 import sys
 import tempfile
+from pathlib import Path
 
 import pytest
 
@@ -29,8 +30,6 @@ def pytest_addoption(parser):
 def _cache_is_warm() -> bool:
     """The main kernels have Numba cache indexes newer than their source (a warm cache:
     nothing for the warm-up to do)."""
-    from pathlib import Path
-
     import radsph
 
     physics = Path(radsph.__file__).resolve().parent / "physics"
@@ -56,8 +55,6 @@ def pytest_sessionstart(session):
 
 def _wall_decks(folder):
     """The walls tests' decks (shells, contact, rigid bodies), for the warm-up to compile."""
-    from pathlib import Path
-
     sys.path.insert(0, str(Path(__file__).parent / "walls_system"))
     try:
         import decks

@@ -292,3 +292,15 @@ def test_dt_variant_writes_its_time_step_factor_and_nothing_else(tmp_path, modul
     assert dt == base
     assert radsph.read_deck(str(tmp_path / "dt" / "ROOT_0000.rad")).engine.DTFAC == 0.225
     assert radsph.read_deck(str(tmp_path / "plain" / "ROOT_0000.rad")).engine.DTFAC == 0.9
+
+
+def test_tolerances_of_the_issue_4_acceptance_rows():
+    """The reduced set asserts these rows with the case modules' tolerances: pin them to
+    the values of shared/cases/README.md (OB-2 injected mass 0.5 %, OB-3a p1 2 %, OB-4
+    reflection ratio 0.02 absolute, C-3 plateaus 2 % and L1(rho) 1e-2 at N_L = 400)."""
+    from radsph.validation.cases import c3_sod
+
+    assert ob2_filling.TOLERANCE["injected mass"] == 0.005
+    assert ob3_waves.TOLERANCE["p1 plateau"] == 0.02
+    assert ob4_nrf.TOLERANCE["reflection ratio"] == 0.02
+    assert c3_sod.TOLERANCE["plateau"] == 0.02 and c3_sod.TOLERANCE["L1(rho)"] == 1e-2

@@ -68,8 +68,6 @@ Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from radsph.validation import metrics as mt
@@ -200,9 +198,7 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
 def write_deck(folder, resolution: int = RESOLUTIONS["default"][0], variant: str = "3a"):
     deck = build(resolution, variant).write(folder)
     if variant in DTFAC_OF:   # the time-step scale factor goes into the engine deck
-        engine = Path(folder) / "ROOT_0001.rad"
-        text = engine.read_text()
-        engine.write_text(text.replace("/END", f"/DT\n{DTFAC_OF[variant]!r} 0.0\n/END"))
+        c3_sod.engine_time_step(folder, DTFAC_OF[variant])
     return deck
 
 
