@@ -11,7 +11,8 @@ One cycle, from t^n to t^{n+1}:
  5. Kernel correction.
  6. Density (continuity), then the outlet density copy.
  7. Material law and EOS, then the outlet / frontier pressure; ghost stresses mirrored.
- 8. Internal forces (+ meshed-wall contact forces).
+ 8. Internal forces (+ meshed-wall contact forces); with /SPH/SHIFT (a radsph
+    extension) the shift of each particle from the same configuration.
  9. Smoothing-length update; new time step DT2, DT12 = (DT1 + DT2)/2.
 10. Conservative smoothing (on forces), a = F/m.
 11. Gravity, /BCS, /IMPVEL, /RWALL, rigid bodies.
@@ -41,6 +42,7 @@ from radsph.physics.integration import (
     power_of,
     state_is_finite,
 )
+from radsph.physics.shifting import apply_shift
 from radsph.state import NodeState, ParticleState
 
 
@@ -167,6 +169,11 @@ class Simulation:
         self.m_initial = float(np.sum(self.state.mass[self.state.active == 1]))
         self.n_total = self.state.n
         self.timers: dict[str, float] = {}
+        # /SPH/SHIFT (radsph extension): the shift of each step is kept per row for the
+        # crossing counts of the next cycle
+        self.shift_coef = model.sph_shift.A if model.sph_shift is not None else 0.0
+        if self.shift_coef > 0.0:
+            self.state.shift = np.zeros((self.state.n, 3))
         self.outputs = None
         self._outputs_started = False
         if write_outputs:
@@ -216,6 +223,8 @@ class Simulation:
         be.mirror_ghost_stress(s)
         tic = self._timed("material", tic)
         be.forces(s)
+        if self.shift_coef > 0.0:
+            be.shift(s, self.shift_coef)
         be.smoothing_length(s, dt1)
         tic = self._timed("forces", tic)
         nodes.a[self.other_nodes] = 0.0
@@ -268,6 +277,8 @@ class Simulation:
 
         # integration
         leapfrog(s.x, s.v, s.a, s.active, dt12, dt2)
+        if self.shift_coef > 0.0:
+            apply_shift(s.x, s.v, s.shift, be.shift_dv, s.active)
         if self.nodes_move:
             moving = self.other_nodes
             nodes.v[moving] += nodes.a[moving] * dt12

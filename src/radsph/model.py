@@ -307,6 +307,15 @@ class SPHGlo:
     where: Where = field(default_factory=Where)
 
 
+@dataclass
+class SPHShift:
+    """``/SPH/SHIFT`` (a radsph extension, not a Radioss keyword): particle shifting with
+    coefficient ``A`` (physics/shifting.py)."""
+
+    A: float = 0.01
+    where: Where = field(default_factory=Where)
+
+
 # --------------------------------------------------------------------------- frames, walls, loads
 
 
@@ -607,6 +616,7 @@ class Model:
     reserve_point: np.ndarray = field(default_factory=lambda: np.zeros(3))
     inouts: dict[int, SPHInOut] = field(default_factory=dict)
     sphglo: SPHGlo = field(default_factory=SPHGlo)
+    sph_shift: SPHShift | None = None   # /SPH/SHIFT (radsph extension)
     frames: dict[int, Frame] = field(default_factory=dict)
     skews: dict[int, Frame] = field(default_factory=dict)
     sphbcs: list[SPHBCS] = field(default_factory=list)

@@ -66,6 +66,8 @@ PARTICLE_ARRAYS: tuple[tuple[str, tuple[int, ...], type], ...] = (
     ("zone_dist", (), np.float64),  # signed distance to that condition's surface
     ("veln_old", (2,), np.float64),  # SPHVELN: previous (Vn, P) for the NRF law
     ("wfvis", (), np.float64),      # cumulated viscous work [M L^2 T^-2]
+    ("shift", (3,), np.float64),    # /SPH/SHIFT displacement of the last step [L] (one
+                                    # zero row without /SPH/SHIFT: Simulation)
 )
 
 
@@ -196,6 +198,7 @@ class ParticleState:
     zone_dist: np.ndarray
     veln_old: np.ndarray
     wfvis: np.ndarray
+    shift: np.ndarray
     parts: PartTable | None = None
     materials: MaterialTable | None = None
     reserve: Reserve | None = None
@@ -214,7 +217,8 @@ class ParticleState:
     @classmethod
     def allocate(cls, n: int, **tables) -> ParticleState:
         """Zero-filled state of ``n`` particles (reserve included)."""
-        arrays = {name: np.zeros((n,) + shape, dtype) for name, shape, dtype in PARTICLE_ARRAYS}
+        arrays = {name: np.zeros((n if name != "shift" else 1,) + shape, dtype)
+                  for name, shape, dtype in PARTICLE_ARRAYS}
         arrays["alpha"][:] = 1.0
         return cls(**arrays, **tables)
 

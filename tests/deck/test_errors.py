@@ -82,6 +82,10 @@ CASES = [
     ("letters in a real", E(CH, 107, "      1001                   0                 abc"
      "                   0"), 107, "Y", "not a real number"),
     ("letters in an integer", E(CH, 235, "       2x0"), 235, "Np", "not an integer"),
+    ("SPH/SHIFT A above 0.25", INS(CH, 136, ["/SPH/SHIFT", "                 0.5"]), 137, "A",
+     "shifting coefficient out of range"),
+    ("SPH/SHIFT A negative", INS(CH, 136, ["/SPH/SHIFT", "               -0.01"]), 137, "A",
+     "shifting coefficient out of range"),
     ("unknown unit", E(CH, 5, "                  kg                  mx                   s"),
      5, "input_length", "unknown input length unit"),
 ]

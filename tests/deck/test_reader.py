@@ -195,3 +195,15 @@ def test_data_before_keyword_and_header_without_id(tmp_path, capsys):
     rc, _, err = check(write_pair(tmp_path, text), capsys)
     assert rc == 2 and "data line before any keyword" in err and ":2," in err
     assert "invalid ID in the header" in err or "not supported" in err
+
+
+@pytest.mark.parametrize("card,expected", [("", 0.01), ("                0.05", 0.05)])
+def test_sph_shift_extension(tmp_path, card, expected):
+    """/SPH/SHIFT (a radsph extension): A read from columns 1-20, blank for 0.01; a deck
+    without it has no shifting."""
+    ch = deck_text("channel")
+    assert read_deck(str(write_pair(tmp_path, ch))).sph_shift is None
+    text = edit(ch, 136, None, ["/SPH/SHIFT", "#                  A", card])
+    model = read_deck(str(write_pair(tmp_path, text)))
+    assert model.sph_shift.A == expected
+    assert model.sph_shift.where.line == 136

@@ -7,7 +7,7 @@ import numpy as np
 from radsph.deck.builder import Builder
 from radsph.deck.lines import Block
 from radsph.deck.units import DENSITY, LENGTH, PRESSURE
-from radsph.model import SPHGlo, SPHInOut
+from radsph.model import SPHGlo, SPHInOut, SPHShift
 
 
 def read_inout(block: Block, b: Builder) -> None:
@@ -142,3 +142,26 @@ def read_sphglo(block: Block, b: Builder) -> None:
     nneigh = nneigh or (240 if b.ctx.Invers >= 130 else 120)
     b.model.sphglo = SPHGlo(alpha or 0.25, maxsph, lneigh or 120, max(nneigh, 120), iso,
                             block.where())
+
+
+SHIFT_A_DEFAULT = 0.01
+SHIFT_A_MAX = 0.25
+
+
+def read_sph_shift(block: Block, b: Builder) -> None:
+    """``/SPH/SHIFT`` (radsph extension): ``A`` in columns 1-20, blank for 0.01, at most
+    0.25 (physics/shifting.py: the shift of a displaced particle is about 3.4 A times its
+    displacement, so a larger A overshoots)."""
+    c = block.card(0, b.ctx)
+    a = c.real(1, 20, "A")
+    if a == 0.0:
+        a = SHIFT_A_DEFAULT
+    if not 0.0 < a <= SHIFT_A_MAX:
+        b.ctx.error(c.where(1, 20), block.keyword, "shifting coefficient out of range", "A",
+                    repr(a), f"0 < A <= {SHIFT_A_MAX} (blank: {SHIFT_A_DEFAULT})")
+        return
+    if b.model.sph_shift is not None:
+        b.ctx.error(block.where(), block.keyword, "/SPH/SHIFT given twice", "", "",
+                    "one /SPH/SHIFT per model")
+        return
+    b.model.sph_shift = SPHShift(float(a), block.where())

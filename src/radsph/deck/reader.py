@@ -47,6 +47,7 @@ KEYWORDS: list[tuple[tuple[str, ...], int, Handler]] = [
     (("FRAME", "FIX"), 1, geometry.read_frame),
     (("SKEW", "FIX"), 1, geometry.read_frame),
     (("SPHGLO",), 1, inout.read_sphglo),
+    (("SPH", "SHIFT"), 1, inout.read_sph_shift),
     (("SPHCEL",), 2, elements.read_sphcel),
     (("SHELL",), 2, elements.read_shell),
     (("SH3N",), 2, elements.read_shell),
@@ -67,8 +68,9 @@ KEYWORDS: list[tuple[tuple[str, ...], int, Handler]] = [
     (("INIVEL", "TRA"), 4, loads.read_inivel),
     (("IMPVEL",), 4, loads.read_impvel),
 ]
-# number of header parts after the prefix: an ID (or nothing for /NODE, /TITLE, /SPHGLO)
-_ID_PARTS = {("TITLE",): 0, ("NODE",): 0, ("SPHGLO",): 0}
+# number of header parts after the prefix: an ID (or nothing for /NODE, /TITLE, /SPHGLO,
+# /SPH/SHIFT)
+_ID_PARTS = {("TITLE",): 0, ("NODE",): 0, ("SPHGLO",): 0, ("SPH", "SHIFT"): 0}
 
 
 def _lookup(block: Block) -> tuple[int, Handler] | None:

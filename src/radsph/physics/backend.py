@@ -30,6 +30,7 @@ from . import ghosts as gh
 from .correction import correction_kernel
 from .density import DENSITY_RECORD, density_kernel, pack_density_records
 from .forces import (
+    LAY_VV,
     force_record_layout,
     forces_kernel,
     forces_records_kernel,
@@ -49,6 +50,7 @@ from .neighbours import (
     take_rows,
 )
 from .pairs import BLOCK
+from .shifting import shift_kernel
 from .smoothing import smoothing_kernel
 from .smoothing_length import h_update_kernel
 from .timestep import argmin_serial, dt_kernel
@@ -155,6 +157,8 @@ class CpuBackend:
       ``self.image_force`` (M, 3) the force of the fluid on each mirror image's ghosts
       and ``self.wall_force`` (K, 3) on each /SPHBCS plane (the reactions; edge and corner
       images give each plane the component along its normal).
+    * ``shift(state, coef)``: /SPH/SHIFT (a radsph extension) of the configuration the
+      forces saw, into ``state.shift`` and ``self.shift_dv`` (shifting.py).
     * ``smoothing_length(state, dt1)``: h update (raises ``SolverStop`` on ``h < 1e-20``).
     * ``conservative_smoothing(state, dt12)``: books the viscous work
       ``wfvis += pvis DT12`` and, with ``viscous_heating`` (default True, a deviation from
@@ -215,6 +219,7 @@ class CpuBackend:
         self._cand_max = 0
         self._grstab = np.zeros((0, 6))
         self._records = np.zeros(0)
+        self._force_records = None   # (records, layout) of the last forces() on that path
         # force gather records (forces.py): False forces the per-array kernel
         self.use_records = True
         self._n = -1
@@ -587,7 +592,9 @@ class CpuBackend:
                                       state.active, max_neighbours(nb.nbr_start, nb.nbr_end),
                                       state.a, self.pvis, self.pmv, g.plane, wall)
             self._wall_reactions(wall)
+            self._force_records = (rec, lay)
             return
+        self._force_records = None
         rstab = self._scratch("rstab", (state.n, 6))
         sstab = self._scratch("sstab", (state.n,))
         if self.use_stab:
@@ -608,6 +615,21 @@ class CpuBackend:
                           rstab, grstab, sstab, nu_tab, g.v, morris, state.a, self.pvis,
                           self.pmv, g.plane, wall)
         self._wall_reactions(wall)
+
+    def shift(self, state: ParticleState, coef: float) -> None:
+        """/SPH/SHIFT of this cycle's configuration (shifting.py) from the force records of
+        ``forces``: the displacement into ``state.shift`` [L], the velocity change into
+        ``self.shift_dv`` [L/T]; the cycle applies both after the integration."""
+        if self._force_records is None:
+            raise SolverStop("/SPH/SHIFT is not available with Order 1 or Xi_Stab parts",
+                             time=state.time, cycle=state.cycle)
+        rec, lay = self._force_records
+        nb = state.neighbours
+        self.shift_dv = self._scratch("shift_dv", (state.n, 3))
+        with numba.parallel_chunksize(BLOCK_CHUNK):
+            shift_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, rec, int(lay[LAY_VV]), state.active,
+                         state.zone, float(coef), max_neighbours(nb.nbr_start, nb.nbr_end),
+                         state.shift, self.shift_dv)
 
     def _wall_sums(self, state: ParticleState) -> np.ndarray:
         """Zeroed per-block sums of the force of the fluid on each mirror image's ghosts

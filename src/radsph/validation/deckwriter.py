@@ -173,6 +173,11 @@ def sph_reserve(part_id: int, np_reserve: int) -> list[str]:
     return [f"/SPH/RESERVE/{part_id}", fmt_int(np_reserve)]
 
 
+def sph_shift(a: float) -> list[str]:
+    """``/SPH/SHIFT`` (radsph extension): ``A (1-20)``."""
+    return ["/SPH/SHIFT", "#" + "A".rjust(REAL_WIDTH - 1), fmt_real(a)]
+
+
 # ------------------------------------------------------------------ parts, properties, materials
 
 

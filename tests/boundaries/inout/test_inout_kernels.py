@@ -253,7 +253,8 @@ def test_fused_crossing_pass_equals_the_array_expressions(moving):
     for extra in (0.0, 0.02):
         ref = _reference_crossing(part, active, x, v, mass, 1, verts_new, verts_old, is_tri,
                                   0.1, extra, dt, w, 0.01)
-        got = _crossing_masses(part, active, x, v, mass, 1, both.min(axis=0),
+        got = _crossing_masses(part, active, x, v, np.zeros((1, 3)), 0.0, mass, 1,
+                               both.min(axis=0),
                                both.max(axis=0), 0.1, extra, scale, dt, verts_new,
                                *boxes(verts_new), verts_old, *boxes(verts_old), is_tri, w,
                                0.01, part_speed_max(part, active, v, 1))

@@ -1,23 +1,25 @@
 """Control section, Ityp 4, and the crossing count of outlets and NRFs
 (radioss_sph_inout.md 3.10, 3.11; decisions.md defect 1).
 
-Each cycle, for the particles near the surface, the old position is ``x - DT_old v`` and the
-old surface is made of the nodes at ``x_node - DT_old v_node`` (fixed points do not move).
-``DT_old`` is the step that produced the current positions (the hook's ``dt1``; 0 at the
-first cycle, so nothing is counted then).  A particle crossed when ``d_old d_new < 0``:
+Each cycle, for the particles near the surface, the old position is ``x - DT_old v - s``
+(``s``: the /SPH/SHIFT displacement of the last step, ``state.shift``, zero without it) and
+the old surface is made of the nodes at ``x_node - DT_old v_node`` (fixed points do not
+move).  ``DT_old`` is the step that produced the current positions (the hook's ``dt1``; 0
+at the first cycle, so nothing is counted then).  A particle crossed when
+``d_old d_new < 0``:
 
 * Ityp 4: ``+m`` when it crosses along ``+n`` (``d_old < 0 < d_new``), ``-m`` back;
 * Ityp 2 and 3: ``+m`` from ``d > 0`` to ``d < 0`` (outflow along ``-n``), ``-m`` back.
 
 A sign change is a crossing only when the path can have gone through the surface:
-``|d_old| + |d_new| <= DT_old (|v - w| + s)`` with ``w`` the mean velocity of the surface
-nodes and ``s`` their largest deviation from it (the signed distance changes at most that
-fast).  So a particle passing beside the edge of a finite section is not counted, and a
-rigidly moving surface counts exactly what a fixed one counts in its frame.
+``|d_old| + |d_new| <= DT_old (|v - w| + s_n) + |s|`` with ``w`` the mean velocity of the
+surface nodes and ``s_n`` their largest deviation from it (the signed distance changes at
+most that much).  So a particle passing beside the edge of a finite section is not
+counted, and a rigidly moving surface counts exactly what a fixed one counts in its frame.
 ``m`` is the mass of the crossing particle itself.  The running sum is ``flow_raw``; the
 filtered value ``flow`` (``/TH/SPH_FLOW`` FLOW) comes from ``flow_filter``.  For Ityp 4 the
-search margin is ``(v_max + v_nodes) DT_old`` (Radioss recomputes its ``Dist`` from the
-fastest particle), nothing else in the state is changed.
+search margin is ``(v_max + v_nodes) DT_old`` plus the largest shift (Radioss recomputes
+its ``Dist`` from the fastest particle), nothing else in the state is changed.
 """
 
 from __future__ import annotations
@@ -84,8 +86,11 @@ class CrossingCounter:
         is_tri = np.ascontiguousarray(surf.is_tri)
         if vmax is None:
             vmax = part_speed_max(state.part, state.active, state.v, cond.part_index)
+        shift = state.shift
+        shift_max = float(np.sqrt(np.max(np.sum(shift * shift, axis=1)))) if shift.size else 0.0
         m_plus, m_minus, rows, d_new, n_new = _crossing_masses(
-            state.part, state.active, state.x, state.v, state.mass, cond.part_index,
+            state.part, state.active, state.x, state.v, shift, shift_max, state.mass,
+            cond.part_index,
             both.min(axis=0), both.max(axis=0), vnode, float(extra_margin), scale,
             float(dt_old), np.ascontiguousarray(verts_new), lo_n, hi_n,
             np.ascontiguousarray(verts_old), lo_o, hi_o, is_tri,
@@ -101,16 +106,17 @@ class CrossingCounter:
 
 
 @njit(parallel=True, cache=True)
-def _crossing_masses(part, active, x, v, mass, p, box_lo, box_hi, vnode, extra_margin, scale,
-                     dt_old, verts_new, lo_n, hi_n, verts_old, lo_o, hi_o, is_tri, w, spread,
-                     vmax):
+def _crossing_masses(part, active, x, v, shift, shift_max, mass, p, box_lo, box_hi, vnode,
+                     extra_margin, scale, dt_old, verts_new, lo_n, hi_n, verts_old, lo_o, hi_o,
+                     is_tri, w, spread, vmax):
     """Masses (ascending rows) of the particles of part p that crossed along +n and along
     -n during the last step, in one compiled pass (``CrossingCounter.count``): the
     fastest particle of the part (speed ``vmax``, -1 when there is none) sets the search
     margin, candidates are the active rows of the part strictly inside the box of both
     surfaces grown by it, and each candidate is measured at ``x`` against the new surface
     and, only when ``|d_new|`` is within its reach (``|d_old| + |d_new| >= |d_new|`` in
-    floating point too, so no crossing is lost), at ``x - DT_old v`` against the old one.
+    floating point too, so no crossing is lost), at ``x - DT_old v - shift`` against the old
+    one (``shift``: one zero row, or one row per particle; ``shift_max`` its largest size).
     Same arithmetic as the array expressions it replaces, so the same bits; candidates are
     measured in parallel chunks and the masses gathered in row order, so the sums do not
     depend on the thread count.  Also returns the candidate rows, their ``d_new`` and the
@@ -118,7 +124,8 @@ def _crossing_masses(part, active, x, v, mass, p, box_lo, box_hi, vnode, extra_m
     empty = np.empty(0)
     if vmax < 0.0:   # no active particle of the part
         return empty, empty, np.empty(0, np.int64), empty, np.empty((0, 3))
-    margin = max(extra_margin, (vmax + vnode) * dt_old * 1.01) + 1e-12 * scale
+    margin = max(extra_margin, (vmax + vnode) * dt_old * 1.01 + shift_max) + 1e-12 * scale
+    last = shift.shape[0] - 1
     lo0, lo1, lo2 = box_lo[0] - margin, box_lo[1] - margin, box_lo[2] - margin
     hi0, hi1, hi2 = box_hi[0] + margin, box_hi[1] + margin, box_hi[2] + margin
     blo_n, bhi_n = _block_boxes(lo_n, hi_n)
@@ -141,12 +148,15 @@ def _crossing_masses(part, active, x, v, mass, p, box_lo, box_hi, vnode, extra_m
             n_rows[q, 1] = ny
             n_rows[q, 2] = nz
             ux, uy, uz = v[i, 0] - w[0], v[i, 1] - w[1], v[i, 2] - w[2]
-            reach = dt_old * (math.sqrt((ux * ux + uy * uy) + uz * uz) + spread)
+            k = min(i, last)
+            s0, s1, s2 = shift[k, 0], shift[k, 1], shift[k, 2]
+            reach = (dt_old * (math.sqrt((ux * ux + uy * uy) + uz * uz) + spread)
+                     + math.sqrt((s0 * s0 + s1 * s1) + s2 * s2))
             if not abs(d_new) <= reach * (1 + 1e-9):   # then |d_old| + |d_new| > reach too
                 continue
-            ox = x[i, 0] - dt_old * v[i, 0]
-            oy = x[i, 1] - dt_old * v[i, 1]
-            oz = x[i, 2] - dt_old * v[i, 2]
+            ox = x[i, 0] - dt_old * v[i, 0] - s0
+            oy = x[i, 1] - dt_old * v[i, 1] - s1
+            oz = x[i, 2] - dt_old * v[i, 2] - s2
             d_old = _distance_to_surface(ox, oy, oz, verts_old, is_tri, lo_o, hi_o, blo_o,
                                          bhi_o, bgap)[0]
             if not d_old * d_new < 0.0:

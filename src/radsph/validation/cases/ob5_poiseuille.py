@@ -92,6 +92,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from radsph.validation import deckwriter as dw
 from radsph.validation import metrics as mt
 from radsph.validation.cases._channel import channel_walls, cross_section, fluid_block
 from radsph.validation.cases._common import (
@@ -114,7 +115,10 @@ RESOLUTIONS = {"default": (10,), "long": (12, 20, 40)}
 # smoothing length over dx written in /PROP/SPH (None: blank, the Radioss default 1.12 dx);
 # 1.3: the least unstable h of the cubic lattice under pressure (session 8, docstring)
 H_OVER_DX = 1.3
-VARIANTS = {"default": (None,), "long": (None,)}
+# None: the Radioss scheme; "shift": the same deck with /SPH/SHIFT (a radsph extension,
+# physics/shifting.py) of coefficient SHIFT_A
+VARIANTS = {"default": (None, "shift"), "long": (None, "shift")}
+SHIFT_A = 0.01
 EXACT = True
 CONVERGENCE = "profile L2 error"
 RHO0, H, U, RE = 1000.0, 0.1, 1.0, 50.0
@@ -139,8 +143,12 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     L = (8.0 if long else 6.0) * H
     tstop = (3.0 if long else 2.0) * L / U
     mp = RHO0 * dx**3
-    b = CaseBuilder(NAME, f"{TITLE}, H/dx = {resolution}", resolution, variant)
+    shifted = variant == "shift"
+    title = f"{TITLE}, H/dx = {resolution}" + (f", /SPH/SHIFT A = {SHIFT_A:g}" if shifted else "")
+    b = CaseBuilder(NAME, title, resolution, variant)
     b.add_part(1, "water", mp, water_eos(RHO0, C0), NU, AV_WATER, h=h if H_OVER_DX else 0.0)
+    if shifted:
+        b.blocks.append(dw.sph_shift(SHIFT_A))
     fluid = b.add_particles(1, fluid_block(0.0, L + 2 * h, nz, dx))
     channel_walls(b, H, dx, "TIED")
     if START["inivel"]:
