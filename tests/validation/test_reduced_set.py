@@ -37,6 +37,9 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                             "the outlet rate swings between 1.96 and 2.10 over 0.2 s windows "
                             "while the inlet gives 1.993-1.998, so its mean over the 0.6 s "
                             "window of the default run is not resolved to 0.5 % (issue 7)"},
+    "OB-5-shift-10": {
+        "profile L2 error": "0.038 with /SPH/SHIFT A = 0.01 (0.067 without); tolerance stated "
+                            "for H/dx = 40 (issue 7)"},
     "C-2-base-20": {q: "surge front 12-17 % ahead of the experiment: a constant time lag "
                        "of 0.30 in T built up while the experiment's gate opens, front "
                        "speed within 1.6 % (issue 3)"

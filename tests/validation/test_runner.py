@@ -205,3 +205,32 @@ def test_fingerprint_file_keeps_one_set_per_cpu(tmp_path, capsys):
     other.write_text(json.dumps({"no-such-cpu": {"C-1 base 10 100": "ab"}}))
     assert fp.main(["compare", str(other)]) == 1
     assert "holds no digests for this CPU" in capsys.readouterr().out
+
+
+def test_restamp_carries_over_runs_whose_deck_is_unchanged(tmp_path, monkeypatch):
+    """restamp.py sets the code digests of a saved run to the present ones only where the
+    case writes the same deck again; the run is then reused without running."""
+    from radsph.validation import records, restamp
+
+    run, calls = fake_solver()
+    quiet = dict(out=tmp_path, runner=run, progress=lambda s: None)
+    runner.validate(["C-3"], **quiet)
+    saved = tmp_path / "records" / "C-3_base_200.json"
+    data = json.loads(saved.read_text())
+    data["digests"]["solver"] = "an older solver"
+    saved.write_text(json.dumps(data))
+    assert restamp.restamp(tmp_path, write=False) == (1, 0, [])
+    assert json.loads(saved.read_text())["digests"]["solver"] == "an older solver"
+    assert restamp.restamp(tmp_path) == (1, 0, [])
+    assert restamp.restamp(tmp_path) == (0, 1, [])
+    runner.validate(["C-3"], reuse=True, **quiet)
+    assert len(calls) == 1                        # the restamped run was reused
+    # a run whose deck the case no longer writes is left as it was
+    data = json.loads(saved.read_text())
+    data["digests"]["solver"] = "an older solver"
+    saved.write_text(json.dumps(data))
+    monkeypatch.setattr(c3_sod, "TEND", c3_sod.TEND * 1.01)
+    done, current, left = restamp.restamp(tmp_path)
+    assert (done, current) == (0, 0) and left == ["C-3_base_200.json: the deck changed"]
+    assert json.loads(saved.read_text())["digests"]["solver"] == "an older solver"
+    assert records.code_digests("c3_sod.py")["solver"] != "an older solver"
