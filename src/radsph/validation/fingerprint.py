@@ -14,7 +14,7 @@ CPU, and the SIMD width it picks sets the order of the reassociated neighbour su
 an AMD Zen 3 machine reproduced three of the five digests an Intel Xeon had saved).  The
 file therefore keeps one set of digests per LLVM CPU name, and ``compare`` uses the set of
 the host; a host without its own set must first ``save`` one from the baseline commit.
-About 45 s on the 2-core machine.
+About 60 s on the 2-core machine.
 """
 
 from __future__ import annotations
@@ -34,6 +34,7 @@ DECKS = (
     ("C-3", None, 200, 60),        # Order 1, ideal gas (the general force kernel)
     ("OB-5", None, 10, 150),       # TIED walls, Morris viscosity, inlet and outlet
     ("OB-8", "OUT-p", 10, 400),    # jet: inlet, pressure outlets, SLIDE plate
+    ("OB-5", "shift", 10, 150),    # /SPH/SHIFT (radsph extension; since session 14)
 )
 DEFAULT_FILE = Path("validation/fingerprint.json")
 
@@ -106,11 +107,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{len(now)} fingerprints for CPU {cpu} written to {path}")
         return 0
     same = 0
+    absent = [key for key in now if key not in saved[cpu]]
     for key, digest in now.items():
         ok = saved[cpu].get(key) == digest
         same += ok
-        print(f"{key:24s} {'identical' if ok else 'DIFFERENT'}")
-    print(f"{same} of {len(now)} decks identical to {path} (CPU {cpu})")
+        word = "identical" if ok else "not in the saved set" if key in absent else "DIFFERENT"
+        print(f"{key:24s} {word}")
+    print(f"{same} of {len(now)} decks identical to {path} (CPU {cpu})"
+          + (f"; {len(absent)} not saved for this CPU (save them from the baseline commit)"
+             if absent else ""))
     return 0 if same == len(now) else 1
 
 
