@@ -196,3 +196,26 @@ def test_a_crafted_checkpoint_cannot_change_classes(reference, tmp_path):
     payload["header"]["graph"]["energy"]["o"] = "Simulation"
     with pytest.raises(DeckError, match="does not fit"):
         restore(Simulation(read_deck(deck), write_outputs=False), payload)
+
+
+def test_restart_with_particle_shifting_is_bit_identical(tmp_path):
+    """/SPH/SHIFT keeps the last step's shift per row for the crossing counts: a restart
+    carries it, so 30 + 30 cycles end where 60 do (OB-5 'shift' at H/dx = 10)."""
+    from radsph.validation.cases import ob5_poiseuille
+
+    deck = str(ob5_poiseuille.write_deck(tmp_path / "deck", 10, "shift"))
+    whole = Simulation(read_deck(deck), write_outputs=False)
+    for _ in range(60):
+        whole.step()
+    assert np.count_nonzero(np.any(whole.state.shift != 0.0, axis=1)) > 1000
+    half = Simulation(read_deck(deck), write_outputs=False)
+    for _ in range(30):
+        half.step()
+    path = write_checkpoint(half, tmp_path / "c.rst")
+    again = Simulation(read_deck(deck), write_outputs=False)
+    restore(again, read_checkpoint(path))
+    for _ in range(30):
+        again.step()
+    assert_same_state(again.state, whole.state)
+    assert np.array_equal(again.state.shift, whole.state.shift)
+    assert again.inout.conditions[-1].flow_raw == whole.inout.conditions[-1].flow_raw
