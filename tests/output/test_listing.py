@@ -115,3 +115,21 @@ def test_starter_listing_uses_inout_lines(tmp_path):
     text = (tmp_path / "CASE_0000.out").read_text()
     assert "CONDITION FROM THE INOUT MODULE" in text
     assert "SPH INLET/OUTLET CONDITION ID" not in text
+
+
+def test_starter_listing_names_particle_shifting(tmp_path):
+    """/SPH/SHIFT is echoed, marked as a radsph extension; absent without the keyword."""
+    from radsph.model import SPHShift
+
+    for shift in (None, SPHShift(0.05)):
+        model = fakesim.make_model()
+        model.sph_shift = shift
+        sim = fakesim.make_sim(model)
+        folder = tmp_path / ("shift" if shift else "plain")
+        out = Outputs(model, folder, "CASE", quiet=True)
+        out.start(sim)
+        out.finish(sim, 0, "")
+        text = (folder / "CASE_0000.out").read_text()
+        assert ("/SPH/SHIFT (RADSPH EXTENSION" in text) == (shift is not None)
+        if shift is not None:
+            assert "SHIFTING COEFFICIENT A                   5.0000000000000E-02" in text

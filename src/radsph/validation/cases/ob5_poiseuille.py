@@ -86,6 +86,12 @@ adds H/dx = 40 (the README's resolution for the profile tolerance): L2 0.0600 / 
 0.0306 and dp/dx +30 / +26 / +16 % at 12 / 20 / 40, order 0.22 between 20 and 40.  Beyond
 0.05 H from the walls the profiles at 20 and 40 agree to 1 %: a wall layer 0.2 H thick too
 fast, the core 2.5 % slow; it has converged to the wrong profile.
+
+Session 14: the variant ``shift`` adds ``/SPH/SHIFT`` (A = SHIFT_A; a radsph extension,
+physics/shifting.py) to the same deck.  Profile L2 0.0377 / 0.0341 / 0.0089 at H/dx = 10 /
+12 / 20 (order 2.6 between 12 and 20), u_c 1.462 / 1.487 / 1.493: the wall layer is gone,
+which confirms the particle arrangement as the cause.  dp/dx +1.2 / +3.8 / +12.8 %: the
+shift's velocity transfer is not momentum-conserving (validation/FINDINGS.md, OB-5).
 """
 
 from __future__ import annotations
