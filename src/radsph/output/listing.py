@@ -187,6 +187,12 @@ def starter_listing(model, sim=None, extra_warnings: list[str] | None = None) ->
             for name in ("C0", "C1", "C2", "C3", "C4", "C5", "C6", "E0", "Psh"):
                 lines.append(_kv(name, float(getattr(e, name))))
 
+    if model.sph_shift is not None:
+        _title(lines, "PARTICLE SHIFTING /SPH/SHIFT (RADSPH EXTENSION, NOT A RADIOSS KEYWORD)")
+        lines.append(_kv("SHIFTING COEFFICIENT A", float(model.sph_shift.A)))
+        lines.append("          dr = -A (2h)^2 grad C after each step, |dr| <= 0.05 h, "
+                     "velocity carried by its gradient; not in /SPH/INOUT zones")
+
     _title(lines, "SPH INLET/OUTLET CONDITIONS")
     inout = getattr(sim, "inout", None) if sim is not None else None
     from_inout = None
