@@ -69,6 +69,7 @@ def shift_kernel(nbr_start, nbr_end, nbr, rec, o_vv, active, zone, coef, nmax, d
                 c0 += f * d0
                 c1 += f * d1
                 c2 += f * d2
+                buf[6, k] = dw   # kept for the velocity loop (h_ij is not needed again)
             if gam < GAMMA_MIN:
                 continue
             s = -coef * 4.0 * hi * hi
@@ -93,9 +94,8 @@ def shift_kernel(nbr_start, nbr_end, nbr, rec, o_vv, active, zone, coef, nmax, d
             a1 = 0.0
             a2 = 0.0
             for k in range(m):
-                d0, d1, d2, u0, u1, u2, hij, r2, w, dw = buffered_pair(buf, k)
                 j = jbuf[k]
-                t = buf[7, k] * dw * (d0 * e0 + d1 * e1 + d2 * e2)
+                t = buf[7, k] * buf[6, k] * (buf[0, k] * e0 + buf[1, k] * e1 + buf[2, k] * e2)
                 a0 += t * (rec[j, o] - w0)
                 a1 += t * (rec[j, o + 1] - w1)
                 a2 += t * (rec[j, o + 2] - w2)

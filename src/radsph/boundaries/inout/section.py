@@ -56,6 +56,17 @@ def part_speed_max(part, active, v, p):
     return math.sqrt(best) if best >= 0.0 else -1.0
 
 
+@njit(cache=True)
+def largest_row_norm(a):
+    """Largest Euclidean norm of the rows of ``a`` (N, 3); 0 for no row (no temporary)."""
+    best = 0.0
+    for i in range(a.shape[0]):
+        s2 = (a[i, 0] * a[i, 0] + a[i, 1] * a[i, 1]) + a[i, 2] * a[i, 2]
+        if s2 > best:
+            best = s2
+    return math.sqrt(best)
+
+
 class CrossingCounter:
     """Signed mass crossing a condition's surface between two cycles."""
 
@@ -87,7 +98,7 @@ class CrossingCounter:
         if vmax is None:
             vmax = part_speed_max(state.part, state.active, state.v, cond.part_index)
         shift = state.shift
-        shift_max = float(np.sqrt(np.max(np.sum(shift * shift, axis=1)))) if shift.size else 0.0
+        shift_max = largest_row_norm(shift)
         m_plus, m_minus, rows, d_new, n_new = _crossing_masses(
             state.part, state.active, state.x, state.v, shift, shift_max, state.mass,
             cond.part_index,
