@@ -15,8 +15,11 @@ from radsph.output.anim import write_pvd
 from radsph.validation.cases import ob5_poiseuille as c
 
 
-def _frames(folder, meta, times, dpdx, amp):
-    x = c.build(10).all_nodes()[:meta["n_particles"]]
+def _frames(folder, meta, times, dpdx, amp, row_offset=0.0):
+    """Frames of the exact flow; ``row_offset``: the particles moved that many dx in z
+    towards the centre line (rows off their slab centres, as next to a wall)."""
+    x = c.build(10).all_nodes()[:meta["n_particles"]].copy()
+    x[:, 2] += np.where(x[:, 2] < 0.5 * c.H, 1.0, -1.0) * row_offset * meta["dx"]
     entries = []
     period = 2.0 * meta["L"] / c.C0
     for k, t in enumerate(times):
@@ -62,9 +65,33 @@ def test_dpdx_and_profile_are_means_over_the_last_flow_through(tmp_path):
     period = 2.0 * meta["L"] / c.C0
     expected = ref["dpdx"] + 27000.0 * np.mean(np.sin(2.0 * np.pi * used / period))
     assert abs(m["dpdx"] - expected) < 1e-6 * abs(expected)  # the mean of the frame slopes
-    assert m["profile_l2"] < 0.02
+    assert m["profile_l2"] < 1e-12  # the exact profile at the particles' positions
     rows = {r.quantity: r for r in c.compare(m, ref)}
     assert "frames" in rows["dp/dx"].note
+
+
+def test_profile_error_is_taken_at_the_particles_positions(tmp_path):
+    """Rows 0.15 dx off their slab centres moving at the exact velocity of where they are
+    have no profile error; a 3 % faster flow has 3 %.  The slab-centre rule, kept in the
+    row's note, reads the offset as an error (0.6 U dx / H per 0.1 dx of offset)."""
+    meta = c.build(10).meta
+    ref = c.reference(meta)
+    times = np.arange(0.0, meta["tstop"] + 1e-9, meta["anim_dt"])
+    _frames(tmp_path, meta, times, ref["dpdx"], amp=0.0, row_offset=0.15)
+    m = c.measure(_result(tmp_path, meta, final_slope=ref["dpdx"]), meta)
+    assert m["profile_l2"] < 1e-12
+    assert m["profile_l2_slab_centre"] > 0.02
+    row = {r.quantity: r for r in c.compare(m, ref)}["profile L2 error"]
+    assert row.passed and f"{m['profile_l2_slab_centre']:.4f}" in row.note
+    faster = tmp_path / "faster"
+    faster.mkdir()
+    _frames(faster, meta, times, ref["dpdx"], amp=0.0, row_offset=0.15)
+    for f in sorted(faster.glob("ROOT_*.vtu")):
+        mesh = meshio.read(str(f))
+        mesh.point_data["VEL"][:, 0] *= 1.03
+        meshio.write(str(f), mesh)
+    m = c.measure(_result(faster, meta, final_slope=ref["dpdx"]), meta)
+    assert abs(m["profile_l2"] - 0.03) < 1e-9
 
 
 def test_final_state_without_frames(tmp_path):

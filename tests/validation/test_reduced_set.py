@@ -28,9 +28,10 @@ PLAN = [(m, v, r) for m in cases.all_cases() for v, r in runner.plan(m, long=Fal
 KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
     "OB-3-3c-200": {"p* plateau": "+3.7 % behind the supersonic inflow (issue 3)"},
     "OB-5-base-10": {
-        "profile L2 error": "0.065-0.071 with h = 1.3 dx (0.076 at the default h, 0.18 "
-                            "with Radioss' nested gradient); tolerance stated for H/dx = "
-                            "40, order 0.9 from 12 to 20 (issue 7)",
+        "profile L2 error": "0.075 at the particles' positions (0.067 at the slab "
+                            "centres) with h = 1.3 dx: the Radioss scheme keeps a "
+                            "near-wall velocity excess; tolerance stated for H/dx = "
+                            "40 (issue 7)",
         "dp/dx": "-15 % to +26 % between decks that differ by rounding (+28 % at the "
                  "default h; acoustic standing wave in the window; issue 7)",
         "mass rate outlet": "0.2 % to 0.7 % off with rounding-level changes of the solver: "
@@ -38,8 +39,10 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                             "while the inlet gives 1.993-1.998, so its mean over the 0.6 s "
                             "window of the default run is not resolved to 0.5 % (issue 7)"},
     "OB-5-shift-10": {
-        "profile L2 error": "0.038 with /SPH/SHIFT A = 0.01 (0.067 without); tolerance stated "
-                            "for H/dx = 40 (issue 7)"},
+        "dp/dx": "-44 % with /SPH/SHIFT A = 0.05 (+1.2 % with A = 0.01): the default "
+                 "window is 1.1 H long and one frame's slope scatters by 7,900 Pa/m "
+                 "(3.3 times the exact 2,400), so the mean of 41 frames is not "
+                 "resolved to 3 % (issue 7)"},
     "C-2-base-20": {q: "surge front 12-17 % ahead of the experiment: a constant time lag "
                        "of 0.30 in T built up while the experiment's gate opens, front "
                        "speed within 1.6 % (issue 3)"

@@ -10,8 +10,10 @@ H/dx = 12 and 20).  Run for two (default) or three (--long) flow-through times.
 
 Reference (exact, developed flow): u(z) = 6 U (z/H)(1 - z/H), dp/dx = -12 mu U / H^2
 (-2400 Pa/m here), mass rate rho0 U A at every section.  The measured profile is the
-cross-section average of u in z-bins of width dx over the developed window; dp/dx the slope
-of the section-averaged pressure over the same window.  Both are steady quantities: they are
+cross-section average of u in z-bins of width dx over the developed window, compared with
+the same average of the exact u(z_i) at the particles' own positions (``profile_errors``;
+session 16: the bins' centres are not where the particles are); dp/dx the slope of the
+section-averaged pressure over the same window.  Both are steady quantities: they are
 averaged over the animation frames of the last flow-through time L/U (the window of the mass
 rates), ``FRAMES_PER_FLOW_THROUGH`` frames.  A single state is dominated by the acoustic
 standing wave of the weakly compressible fluid (period 2 L/c0 = 0.08 s at L = 6 H): at
@@ -92,6 +94,18 @@ physics/shifting.py) to the same deck.  Profile L2 0.0377 / 0.0341 / 0.0089 at H
 12 / 20 (order 2.6 between 12 and 20), u_c 1.462 / 1.487 / 1.493: the wall layer is gone,
 which confirms the particle arrangement as the cause.  dp/dx +1.2 / +3.8 / +12.8 %: the
 shift's velocity transfer is not momentum-conserving (validation/FINDINGS.md, OB-5).
+
+Session 15: the profile is compared with the exact one at the slab centres, but next to the
+walls the particles keep rows that stand up to 0.18 dx off those centres, and the slope of
+the profile turns the offset into an apparent error (up to 0.03 m/s at H/dx = 20).  Taken
+at the particles' own positions (``python -m radsph.validation.profile_at_particles``) the
+shift variant's error at 20 is 0.0117 with A = 0.01 and 0.0034 with A = 0.05, against 0.0089
+and 0.0167 here: the measure is to change to the particles' positions in a session that can
+make OB-5 again at every resolution (FINDINGS.md).
+
+Session 16: the report's profile row is the error at the particles' own positions (the
+slab-centre value stays in its note), and SHIFT_A = 0.05 (A = 0.01 before): every OB-5 run
+made again (validation/FINDINGS.md, OB-5, session 16).
 """
 
 from __future__ import annotations
@@ -124,7 +138,7 @@ H_OVER_DX = 1.3
 # None: the Radioss scheme; "shift": the same deck with /SPH/SHIFT (a radsph extension,
 # physics/shifting.py) of coefficient SHIFT_A
 VARIANTS = {"default": (None, "shift"), "long": (None, "shift")}
-SHIFT_A = 0.01
+SHIFT_A = 0.05
 EXACT = True
 CONVERGENCE = "profile L2 error"
 RHO0, H, U, RE = 1000.0, 0.1, 1.0, 50.0
@@ -217,21 +231,51 @@ def _frames(result, setup: dict) -> list[dict]:
     return frames
 
 
+def profile_errors(frames, height: float, n_slabs: int, exact) -> dict:
+    """Profile errors of a channel flow sampled by particles.
+
+    ``frames``: per frame the wall-normal coordinates ``z`` [m] (0 <= z <= height) and the
+    velocities ``u`` [m/s] of the particles measured; ``exact(z)`` the reference profile.
+    The particles are binned in ``n_slabs`` slabs across the channel and each slab's mean
+    is averaged over the frames (``<.>_b``).  Returns
+
+    * ``own_position``: ``||<u>_b - <exact(z_i)>_b|| / ||<exact(z_i)>_b||``, the error of
+      the velocity where the particles are (the report's row);
+    * ``slab_centre``: ``||<u>_b - exact(z_b)|| / ||exact(z_b)||`` at the slab centres
+      ``z_b``, which also counts a row standing off its slab's centre as an error;
+    * ``z`` (the slabs' mean particle positions <z_i>_b), ``u`` (<u>_b), ``ok`` (slabs
+      with particles) and ``offset`` ((<z_i>_b - z_b) / slab width)."""
+    edges = np.linspace(0.0, height, n_slabs + 1)
+    frames = [(np.asarray(z, float), np.asarray(u, float)) for z, u in frames]
+    zc, um = mt.binned_frame_mean(frames, edges)
+    _, am = mt.binned_frame_mean(((z, exact(z)) for z, _ in frames), edges)
+    _, zm = mt.binned_frame_mean(((z, z) for z, _ in frames), edges)
+    ok = np.isfinite(um)
+    if not ok.any():
+        return dict(own_position=np.nan, slab_centre=np.nan, z=zc, u=um, ok=ok,
+                    offset=np.full(n_slabs, np.nan))
+    return dict(own_position=mt.l2_relative(um[ok], am[ok]),
+                slab_centre=mt.l2_relative(um[ok], exact(zc[ok])),
+                z=np.where(ok, zm, zc), u=um, ok=ok, offset=(zm - zc) / (height / n_slabs))
+
+
 def measure(result, setup: dict) -> dict:
     lo, hi = setup["window"]
     dx = setup["dx"]
-    edges = np.linspace(0.0, H, int(round(H / dx)) + 1)
     xe = np.arange(lo, hi + dx / 2, dx)
     frames = _frames(result, setup)
     window = [(fr, (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["zone"] == 0))
               for fr in frames]
-    zc, um = mt.binned_frame_mean(((fr["x"][k, 2], fr["u"][k]) for fr, k in window), edges)
+    e = profile_errors([(fr["x"][k, 2], fr["u"][k]) for fr, k in window], H,
+                       int(round(H / dx)), profile)
     xc, pm = mt.binned_frame_mean(((fr["x"][k, 0], fr["p"][k]) for fr, k in window), xe)
-    ok = np.isfinite(um)
-    out: dict = dict(curves={"u(z)": dict(x=zc, y=um, xlabel="z [m]", ylabel="u [m/s]")},
+    ok = e["ok"]
+    out: dict = dict(curves={"u(z)": dict(x=e["z"], y=e["u"], xlabel="z [m]",
+                                          ylabel="u [m/s]")},
                      n_frames=len(frames))
-    out["profile_l2"] = mt.l2_relative(um[ok], profile(zc[ok])) if ok.any() else np.nan
-    out["u_c"] = float(np.interp(0.5 * H, zc[ok], um[ok])) if ok.any() else np.nan
+    out["profile_l2"] = e["own_position"]
+    out["profile_l2_slab_centre"] = e["slab_centre"]
+    out["u_c"] = float(np.interp(0.5 * H, e["z"][ok], e["u"][ok])) if ok.any() else np.nan
     okp = np.isfinite(pm)
     out["dpdx"] = float(np.polyfit(xc[okp], pm[okp], 1)[0]) if okp.sum() > 2 else np.nan
     th = result.th
@@ -248,7 +292,9 @@ def compare(measured: dict, ref: dict) -> list[mt.Row]:
     n = measured.get("n_frames", 1)
     avg = f"mean of {n} frames over the last L/U" if n > 1 else "final state"
     rows = [mt.norm_row("profile L2 error", measured["profile_l2"],
-                        TOLERANCE["profile L2 error"], f"tolerance stated at H/dx = 40; {avg}"),
+                        TOLERANCE["profile L2 error"],
+                        f"tolerance stated at H/dx = 40; exact u at each particle's z; "
+                        f"{avg} (at the slab centres: {measured['profile_l2_slab_centre']:.4f})"),
             mt.rel_row("centreline u_c", ref["u_c"], measured["u_c"], np.nan),
             mt.rel_row("dp/dx", ref["dpdx"], measured["dpdx"], TOLERANCE["dp/dx"], avg)]
     rows[1].passed, rows[1].note = True, "reported only"
