@@ -39,10 +39,11 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                             "while the inlet gives 1.993-1.998, so its mean over the 0.6 s "
                             "window of the default run is not resolved to 0.5 % (issue 7)"},
     "OB-5-shift-10": {
-        "dp/dx": "-44 % with /SPH/SHIFT A = 0.05 (+1.2 % with A = 0.01): the default "
-                 "window is 1.1 H long and one frame's slope scatters by 7,900 Pa/m "
-                 "(3.3 times the exact 2,400), so the mean of 41 frames is not "
-                 "resolved to 3 % (issue 7)"},
+        "dp/dx": "-44 % with /SPH/SHIFT A = 0.05 (+1.2 % with A = 0.01, -67 % with A = "
+                 "0.03): the shift's velocity transfer is not momentum-conserving, "
+                 "and in the default window (1.1 H long) one frame's slope scatters "
+                 "by 7,900 Pa/m, 3.3 times the exact gradient (validation/FINDINGS.md, "
+                 "OB-5; issue 7)"},
     "C-2-base-20": {q: "surge front 12-17 % ahead of the experiment: a constant time lag "
                        "of 0.30 in T built up while the experiment's gate opens, front "
                        "speed within 1.6 % (issue 3)"

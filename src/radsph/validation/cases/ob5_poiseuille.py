@@ -105,7 +105,10 @@ make OB-5 again at every resolution (FINDINGS.md).
 
 Session 16: the report's profile row is the error at the particles' own positions (the
 slab-centre value stays in its note), and SHIFT_A = 0.05 (A = 0.01 before): every OB-5 run
-made again (validation/FINDINGS.md, OB-5, session 16).
+made again.  Shift: profile L2 0.0096 / 0.0069 / 0.0034 / 0.0012 at H/dx = 10 / 12 / 20 /
+40 (order 1.41 from 12 to 20, 1.53 from 20 to 40), dp/dx -44 / +2.3 / +13.4 / +3.4 %, the
+pressure along the channel carrying a ripple of 15 dx that stands still
+(validation/FINDINGS.md, OB-5, session 16).
 """
 
 from __future__ import annotations
