@@ -1,9 +1,11 @@
-"""The OB-5 profile diagnostic separates a sampling offset from a velocity error."""
+"""OB-5's profile errors (ob5_poiseuille.profile_errors, also behind the diagnostic
+``python -m radsph.validation.profile_at_particles``) separate a sampling offset from a
+velocity error."""
 
 import numpy as np
 
 from radsph.validation.cases import ob5_poiseuille as ob5
-from radsph.validation.profile_at_particles import profile_errors
+from radsph.validation.cases.ob5_poiseuille import profile_errors
 
 N = 20
 DX = ob5.H / N

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from radsph.validation import metrics as mt
-from radsph.validation.cases.ob5_poiseuille import profile_errors  # noqa: F401 (re-exported)
+from radsph.validation.cases import ob5_poiseuille as ob5
 
 
 def run_folder_frames(folder: Path) -> tuple[dict, list[tuple[np.ndarray, np.ndarray]]]:
@@ -50,8 +50,6 @@ def run_folder_frames(folder: Path) -> tuple[dict, list[tuple[np.ndarray, np.nda
 
 
 def main(argv: list[str] | None = None) -> int:
-    from radsph.validation.cases import ob5_poiseuille as ob5
-
     ap = argparse.ArgumentParser(prog="python -m radsph.validation.profile_at_particles",
                                  description="OB-5 profile error at the slab centres and at "
                                              "the particles' own positions")
@@ -66,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{folder}: no animation frame in the averaging time", file=sys.stderr)
             return 2
         n = int(round(ob5.H / setup["dx"]))
-        e = profile_errors(frames, ob5.H, n, ob5.profile)
+        e = ob5.profile_errors(frames, ob5.H, n, ob5.profile)
         half = n // 2
         off = 0.5 * (e["offset"][:half] - e["offset"][::-1][:half])
         print(f"{folder}: H/dx = {n}, {len(frames)} frames: profile L2 at the slab centres "
