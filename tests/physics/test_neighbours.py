@@ -338,3 +338,26 @@ def test_resort_test_is_safe_for_random_smooth_flows():
             assert set(nb.nbr[nb.nbr_start[i]:nb.nbr_end[i]].tolist()) == want, \
                 f"step {step}: row {i}"
     assert kept > 5   # the lists were kept on several cycles, so the test was exercised
+
+
+def test_resort_releases_the_pair_records_before_building_new_lists():
+    """The re-sort gives the pair loops' scratch records back before it builds the new
+    candidate lists, so that its temporaries and the records are never resident together
+    (the peak memory of a run: bench/RESULTS.md).  The reference the /SPH/SHIFT step keeps
+    to the force records must go with them: with it, a 100k channel peaked at 1,080 instead
+    of 890 B per particle."""
+    import gc
+    import weakref
+
+    from sph_cases import backend_pass, lattice
+
+    dx = 0.1
+    x = lattice(6, 6, 6, dx)
+    st = make_state(x, 1.3 * dx, dx=dx, qa=0.1, qb=0.1)
+    be = CpuBackend(st, None, None)
+    backend_pass(st, be, 1e-4)
+    assert be._force_records is not None       # the forces took the record path
+    records = weakref.ref(be._records)
+    be.resort(st)
+    gc.collect()
+    assert records() is None

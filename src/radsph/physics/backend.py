@@ -366,6 +366,7 @@ class CpuBackend:
         # the pair loops' scratch records hold nothing from one use to the next: given
         # back for the re-sort's own temporaries (its peak), taken again by the next pass
         self._records = np.zeros(0)
+        self._force_records = None   # its reference would keep the records alive
         self.rebound(state)
         size, lo, dims, keys = cell_grid(state.x, state.h, state.active, self.alpha_sort)
         perm = cell_permutation(keys)
