@@ -132,6 +132,40 @@ def test_ob3b_release():
     assert not passes(ob3_waves.compare(ob3_waves.measure(result(st), meta), ref))
 
 
+def test_ob3b_exit_velocity_is_the_mean_over_one_period_of_the_layer_exit(monkeypatch):
+    """Frames of a window velocity that oscillates by +-5 % with the period 2 dx / u (what
+    the outlet's layer exit does at L/dx = 200): the mean over the frames of the window is
+    exact, where a single frame at a crest fails the 2 % tolerance."""
+    meta = ob3_waves.build(200, "3b").meta
+    ref = ob3_waves.reference(meta)
+    t0, t1 = ob3_waves.release_window(meta["dx"], meta["u_exit"])
+    assert t0 == pytest.approx(0.5 * ob3_waves.L / ob3_waves.C0)
+    assert meta["tstop"] == pytest.approx(t1) and meta["t_window"] == pytest.approx(t0)
+    assert t1 - t0 == pytest.approx(2 * meta["dx"] / meta["u_exit"])
+    x = np.arange(0.0005, 1.0, 0.001)
+    pts = np.column_stack([x, 0 * x, 0 * x])
+
+    def frames(times):
+        out = []
+        for t in times:
+            u = meta["u_exit"] * (1 + 0.05 * np.sin(2 * np.pi * (t - t0) / (t1 - t0) + 0.7))
+            vel = np.zeros((x.size, 3))
+            vel[:, 0] = np.where(x > ref["head"], u, 0.0)
+            out.append(dict(t=t, x=pts, VEL=vel, ZONE=np.zeros(x.size, np.int32)))
+        return out
+
+    st = fake_state(pts, h=meta["h"])
+    every = t0 + (t1 - t0) * np.arange(ob3_waves.FRAMES_3B) / ob3_waves.FRAMES_3B
+    monkeypatch.setattr(ob3_waves.mt, "animation_frames", lambda res, t, names: frames(every))
+    m = ob3_waves.measure(result(st), meta)
+    assert m["u_frames"] == ob3_waves.FRAMES_3B
+    assert m["u"] == pytest.approx(meta["u_exit"], rel=1e-12)
+    assert passes(ob3_waves.compare(m, ref))
+    crest = t0 + (t1 - t0) * (0.25 - 0.7 / (2 * np.pi))
+    monkeypatch.setattr(ob3_waves.mt, "animation_frames", lambda res, t, names: frames([crest]))
+    assert not passes(ob3_waves.compare(ob3_waves.measure(result(st), meta), ref))
+
+
 def test_ob3c_uses_the_shifted_riemann_fan():
     meta = ob3_waves.build(200, "3c").meta
     ref = ob3_waves.reference(meta)

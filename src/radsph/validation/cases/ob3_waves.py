@@ -50,6 +50,20 @@ Quasi-1-D column of length L = 1 m, 2 x 2 particles in the section between four
   and is right after it.  It comes from the particles that start in the zone (the column
   fills [0, L + 2 h)): started with one layer there (or 4 h of fluid), the error at
   10 |p_out| is +1.5 %.
+  The exit velocity is the mean over the animation frames of one period 2 dx / u after
+  the wave head has left the window (t = 0.5 L / c0; ``release_window``).  Session 17,
+  the window's mean velocity every 5 ms to t = 0.16 s (a script): once the head has
+  passed, it oscillates about the exact value with the period 2 dx / u, the time in which
+  the outlet takes two layers of the lattice (0.1 / 0.05 / 0.025 s at 200 / 400 / 800),
+  with an amplitude of +-5 / +-2 / +-0.6 %.  A single state at 0.5 L / c0 (the row until
+  session 16) reads the phase of that oscillation: +0.19 / +2.3 / +0.21 %.  Over one
+  period, u / u_exact is 1.0066 at 200 (0.05-0.15 s) and 0.999 at 400 and 800.  The
+  window must close before a disturbance reaches it: the wave reflected at x = 0
+  (2 L / c0 back at the outlet) and, at 800 only, a disturbance from the column at rest
+  near x = 0, which is under p_a = 0.015 rho0 c0^2 on a cubic lattice (the instability of
+  C-1's lattice under pressure, whose growth rate scales with c0 / dx): it starts near
+  x = 0 at t = 0.07 s and reaches x = 0.65 L at 0.115 s, the window of 800 closes at
+  0.075 s.
 * **3c** supersonic inflow of an ideal gas (gamma 1.4): IN injects rho = 1, Vn = 2,
   E = 2.5 into gas at (0.125, 0, 0.1).  Built like C-3 (equal-mass lattices dx and 2 dx, two
   parts): the inlet feeds part 1 (rho_ref = 1, mp = dx^3, so the injected spacing is dx); the
@@ -108,6 +122,18 @@ PROBES = (0.25, 0.5, 0.75)
 # imposes P_BACK_3B + P_OUT: 1.5x the release, so that the released fluid stays in
 # compression (module docstring)
 P_BACK_3B = -1.5 * P_OUT
+# 3b: animation frames over the window of the exit velocity (``release_window``)
+FRAMES_3B = 20
+
+
+def release_window(dx: float, u_exit: float) -> tuple[float, float]:
+    """3b's averaging window [s]: from 0.5 L / c0, when the rarefaction head has left the
+    measuring window x > 0.65 L, over one period 2 dx / u_exit of the outlet's layer exit
+    (module docstring)."""
+    t0 = 0.5 * L / C0
+    return t0, t0 + 2.0 * dx / u_exit
+
+
 # 3a: kernel correction Order 1, exact for a linear velocity (Order -1 lets the front lag:
 # module docstring, session 11).  3b keeps Order -1: Order 1 moves its exit velocity by
 # -1.2 % at every resolution, no nearer the exact value.
@@ -159,17 +185,18 @@ def build(resolution: int, variant: str = "3a") -> CaseBuilder:
         ids = b.add_particles(1, xyz)
         column_walls(b, NC * dx)
         b.add_plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), "SLIDE", "end x=0")
-        tstop = 0.5 * L / C0
+        rho_out, u = release_velocity(P_OUT, eos())
+        t0, tstop = release_window(dx, u)
         fct = b.constant_function(P_OUT + P_BACK_3B, tstop, "outlet pressure")
         out = b.add_outlet(1, column_section(L, NC, dx), (-1.0, 0.0, 0.0), dx, dist, fct_p=fct,
                            scale_p=1.0, title="outlet OUT-p")
         b.add_th_flow([out])
-        rho_out, u = release_velocity(P_OUT, eos())
         b.add_reserve(1, NC * NC)
         probes = _probe_cells(b, ids, xyz, dx)
         dt = estimate_dt(h, C0, AV_WATER)
-        b.finish(tstop, dt_th=max(dt, tstop / 1000), dt_est=dt, dx=dx, h=h, c0=C0, L=L,
-                 probes=probes, p_out=P_OUT, rho_out=rho_out, u_exit=u)
+        b.finish(tstop, dt_th=max(dt, tstop / 1000), dt_est=dt,
+                 anim_dt=(tstop - t0) / FRAMES_3B, dx=dx, h=h, c0=C0, L=L, probes=probes,
+                 p_out=P_OUT, rho_out=rho_out, u_exit=u, t_window=t0)
     elif variant in ("3c", "3c-dt0.225"):
         left, right, T = SUPERSONIC["left"], SUPERSONIC["right"], SUPERSONIC["t"]
         x0 = DIST_FACTOR * h
@@ -214,7 +241,7 @@ def reference(setup: dict | None = None) -> dict:
                     arrivals=arrivals, c0=C0,
                     curves={"p(x)": dict(x=[0, x_shock, x_shock, L], y=[s["p1"], s["p1"], 0, 0])})
     if v == "3b":
-        t = s["tstop"]
+        t = s["t_window"]
         head = L - C0 * t
         return dict(variant=v, u=s["u_exit"], head=head,
                     curves={"u(x)": dict(x=[0, head, head, L], y=[0, 0, s["u_exit"],
@@ -277,11 +304,23 @@ def measure(result, setup: dict) -> dict:
                 if p is not None:
                     out["arrivals"][k] = mt.arrival_time(t, p, 0.5 * setup["p1"])
     else:
-        head = L - C0 * setup["tstop"]
-        lo = head + 0.3 * (L - head)
-        keep = (x > lo) & (x < L - 3 * h) & (f["zone"] == 0)
-        out["u"] = float(np.mean(f["v"][keep, 0])) if keep.any() else np.nan
-        out["curves"]["u(x)"] = dict(x=x[order], y=f["v"][order, 0], xlabel="x [m]",
+        t0 = setup["t_window"]
+        head = L - C0 * t0
+        lo, hi = head + 0.3 * (L - head), L - 3 * h
+        frames = [dict(t=fr["t"], x=fr["x"][:, 0], u=fr["VEL"][:, 0], zone=fr["ZONE"])
+                  for fr in mt.animation_frames(result, t0, ("VEL", "ZONE"))]
+        if not frames:   # no output folder: the final state
+            frames = [dict(t=np.nan, x=x, u=f["v"][:, 0], zone=f["zone"])]
+        means = []
+        for fr in frames:
+            keep = (fr["x"] > lo) & (fr["x"] < hi) & (fr["zone"] == 0)
+            if keep.any():
+                means.append(float(np.mean(fr["u"][keep])))
+        out["u"] = float(np.mean(means)) if means else np.nan
+        out["u_frames"] = len(means)
+        first = frames[0]
+        o1 = np.argsort(first["x"])
+        out["curves"]["u(x)"] = dict(x=first["x"][o1], y=first["u"][o1], xlabel="x [m]",
                                      ylabel="u [m/s]")
     out["h"] = h
     return out
@@ -292,7 +331,10 @@ def compare(measured: dict, ref: dict) -> list[mt.Row]:
     if v.startswith("3c"):
         return c3_sod.compare_riemann(measured, ref, None)
     if v == "3b":
-        return [mt.rel_row("exit velocity", ref["u"], measured["u"], TOLERANCE["exit velocity"])]
+        n = measured.get("u_frames", 1)
+        return [mt.rel_row("exit velocity", ref["u"], measured["u"], TOLERANCE["exit velocity"],
+                           note=f"mean of {n} frames over one period 2 dx / u of the "
+                                "outlet's layer exit")]
     h = measured["h"]
     rows = [mt.rel_row("p1 plateau", ref["p1"], measured["p1"], TOLERANCE["p1 plateau"]),
             mt.rel_row("rho1 plateau", ref["rho1"], measured["rho1"], TOLERANCE["rho1 plateau"]),
