@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import math
+import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from radsph.validation.metrics import Row, observed_order
+
+# the hand-written page that says, case by case, why the failing rows fail (a source
+# checkout's validation/FINDINGS.md; an installed package has none)
+FINDINGS = Path(__file__).resolve().parents[3] / "validation" / "FINDINGS.md"
 
 
 @dataclass
@@ -79,8 +85,56 @@ def convergence(records: list[RunRecord], quantity_of) -> list[tuple]:
     return out
 
 
+def heading_anchor(heading: str) -> str:
+    """The anchor a Markdown viewer (GitHub's rule) gives a heading: lower case, only
+    letters, digits, spaces, hyphens and underscores kept, spaces turned into hyphens."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def findings_sections(path: Path) -> list[str]:
+    """The level-2 headings of the findings page, in page order (none without the page)."""
+    try:
+        text = Path(path).read_text()
+    except OSError:
+        return []
+    return [line[3:].strip() for line in text.splitlines() if line.startswith("## ")]
+
+
+def names_case(heading: str, case: str) -> bool:
+    """Whether a findings heading is about ``case`` (``OB-3`` in "OB-3a/3b: ..." and in
+    "C-3 ... and OB-3c ...", not ``OB-3`` in "OB-30")."""
+    return re.search(r"(?<![\w-])" + re.escape(case) + r"(?!\d)", heading) is not None
+
+
+def failing_rows_section(records: list[RunRecord], report: Path, findings: Path) -> list[str]:
+    """Markdown lines: per case with failing rows, how many fail, in which runs, and links
+    to the sections of the findings page that give the evidence (empty when every row
+    passes)."""
+    cases: dict[str, list[RunRecord]] = {}
+    for rec in records:
+        if not rec.passed:
+            cases.setdefault(rec.case, []).append(rec)
+    if not cases:
+        return []
+    headings = findings_sections(findings)
+    rel = os.path.relpath(findings, Path(report).resolve().parent).replace(os.sep, "/")
+    lines = ["", "## Failing rows and where the evidence is", "",
+             f"Each failing row is discussed in [{Path(findings).name}]({rel}), written by "
+             "hand: what was measured about it, and whether the tolerance or the solver is "
+             "in question.", "",
+             "| case | failing rows | runs | evidence |", "| --- | --- | --- | --- |"]
+    for case, recs in cases.items():
+        n_rows = sum(1 for rec in recs for r in rec.rows if not r.passed)
+        n_rows += sum(1 for rec in recs if rec.status != "ok")
+        runs = ", ".join(f"{rec.variant or '-'} {rec.resolution}" for rec in recs)
+        links = [f"[{h}]({rel}#{heading_anchor(h)})" for h in headings if names_case(h, case)]
+        lines.append(f"| {case} | {n_rows} | {runs} | "
+                     f"{'; '.join(links) or 'not discussed yet'} |")
+    return lines
+
+
 def write_markdown(path: Path, records: list[RunRecord], conv: list[tuple], title: str,
-                   notes: list[str] | None = None) -> Path:
+                   notes: list[str] | None = None, findings: Path | None = FINDINGS) -> Path:
     lines = [f"# {title}", ""]
     n_pass = sum(r.passed for r in records)
     lines.append(f"{n_pass} of {len(records)} runs pass every tolerance.")
@@ -100,6 +154,8 @@ def write_markdown(path: Path, records: list[RunRecord], conv: list[tuple], titl
             lines.append(f"| {rec.case} | {v} | {rec.resolution} | {r.quantity} | "
                          f"{_num(r.reference)} | {_num(r.measured)} | {_num(r.error)} "
                          f"({r.error_kind}) | {_num(r.tolerance)} | {_verdict(r)} | {r.note} |")
+    if findings is not None and Path(findings).is_file():
+        lines += failing_rows_section(records, path, Path(findings))
     lines += ["", "## Set-up and performance", "",
               "| case | variant | res. | set-up | wall time [s] | cycles | particle-steps/s |",
               "| --- | --- | --- | --- | --- | --- | --- |"]
