@@ -10,14 +10,17 @@ from types import SimpleNamespace
 
 import meshio
 import numpy as np
+import pytest
 
 from radsph.output.anim import write_pvd
 from radsph.validation.cases import ob5_poiseuille as c
 
 
-def _frames(folder, meta, times, dpdx, amp, row_offset=0.0):
+def _frames(folder, meta, times, dpdx, amp, row_offset=0.0, sound=0.0):
     """Frames of the exact flow; ``row_offset``: the particles moved that many dx in z
-    towards the centre line (rows off their slab centres, as next to a wall)."""
+    towards the centre line (rows off their slab centres, as next to a wall); ``sound``:
+    the amplitude [Pa] of the wave the inlet radiates at its injection period dx/U, of
+    wavelength (c0 + U) dx/U, running downstream."""
     x = c.build(10).all_nodes()[:meta["n_particles"]].copy()
     x[:, 2] += np.where(x[:, 2] < 0.5 * c.H, 1.0, -1.0) * row_offset * meta["dx"]
     entries = []
@@ -27,6 +30,10 @@ def _frames(folder, meta, times, dpdx, amp, row_offset=0.0):
         v[:, 0] = c.profile(x[:, 2])
         slope = dpdx + amp * np.sin(2.0 * np.pi * t / period)
         p = slope * (x[:, 0] - meta["L"])
+        if sound:
+            lam = (c.C0 + c.U) * meta["dx"] / c.U
+            mid = 0.5 * sum(meta["window"])
+            p += sound * np.sin(2 * np.pi * ((x[:, 0] - mid) / lam - t * c.U / meta["dx"]))
         if t < meta["tstop"] - meta["t_avg"]:  # before the averaging window: not steady
             v[:, 0] = c.U
             p[:] = 1e6 * x[:, 0]
@@ -54,20 +61,58 @@ def _result(folder, meta, final_slope):
 
 def test_dpdx_and_profile_are_means_over_the_last_flow_through(tmp_path):
     meta = c.build(10).meta
-    assert meta["anim_dt"] == meta["t_avg"] / c.FRAMES_PER_FLOW_THROUGH
+    assert (meta["anim_dt"], meta["n_frames"]) == c.frame_schedule(meta["dx"], meta["L"] / c.U)
+    assert meta["t_avg"] == meta["n_frames"] * meta["anim_dt"]
     ref = c.reference(meta)
     times = np.arange(0.0, meta["tstop"] + 1e-9, meta["anim_dt"])
     _frames(tmp_path, meta, times, ref["dpdx"], amp=27000.0)
     res = _result(tmp_path, meta, final_slope=ref["dpdx"] + 27000.0)
     m = c.measure(res, meta)
-    used = times[times >= meta["tstop"] - meta["t_avg"] - 1e-9]
-    assert m["n_frames"] == len(used) == c.FRAMES_PER_FLOW_THROUGH + 1
+    used = times[-meta["n_frames"]:]
+    assert m["n_frames"] == meta["n_frames"]
     period = 2.0 * meta["L"] / c.C0
     expected = ref["dpdx"] + 27000.0 * np.mean(np.sin(2.0 * np.pi * used / period))
     assert abs(m["dpdx"] - expected) < 1e-6 * abs(expected)  # the mean of the frame slopes
     assert m["profile_l2"] < 1e-12  # the exact profile at the particles' positions
     rows = {r.quantity: r for r in c.compare(m, ref)}
     assert "frames" in rows["dp/dx"].note
+
+
+@pytest.mark.parametrize("resolution", [10, 12, 20, 40])
+def test_frame_schedule_samples_every_phase_of_the_injection(resolution):
+    """n frames at T (m + 1/n), T = dx/U the injection period: their phases k/n against
+    the injection, and they span about L/U (session 17)."""
+    meta = c.build(resolution).meta if resolution == 10 else None
+    dx = c.H / resolution
+    t_flow = (6.0 if resolution == 10 else 8.0) * c.H / c.U
+    dt, n = c.frame_schedule(dx, t_flow)
+    phase = np.sort(np.mod(np.arange(n) * dt / (dx / c.U) + 1e-9, 1.0))
+    assert np.allclose(phase, np.arange(n) / n, atol=1e-6)
+    assert abs(n * dt - t_flow) < 0.05 * t_flow
+    assert dt > dx / c.U   # at least one injection period between frames
+    if meta is not None:
+        assert meta["tstop"] / meta["anim_dt"] == pytest.approx(round(meta["tstop"] /
+                                                                    meta["anim_dt"]))
+
+
+def test_the_sound_of_the_injection_averages_out(tmp_path):
+    """The inlet's sound (150 Pa, one wavelength (c0 + U) dx/U) in the frames: their mean
+    gives the exact dp/dx.  The same wave in frames a whole number of injection periods
+    apart (every 4 T, the schedule until session 16 at H/dx = 20) stands still and moves
+    the slope by far more than the 3 % tolerance."""
+    meta = c.build(10).meta
+    ref = c.reference(meta)
+    times = np.arange(0.0, meta["tstop"] + 1e-9, meta["anim_dt"])
+    _frames(tmp_path, meta, times, ref["dpdx"], amp=0.0, sound=150.0)
+    m = c.measure(_result(tmp_path, meta, final_slope=ref["dpdx"]), meta)
+    assert abs(m["dpdx"] / ref["dpdx"] - 1.0) < 1e-6
+    aliased = tmp_path / "aliased"
+    aliased.mkdir()
+    period = meta["dx"] / c.U
+    every = meta["tstop"] - 4 * period * np.arange(meta["n_frames"])[::-1]
+    _frames(aliased, meta, every, ref["dpdx"], amp=0.0, sound=150.0)
+    m = c.measure(_result(aliased, meta, final_slope=ref["dpdx"]), meta)
+    assert abs(m["dpdx"] / ref["dpdx"] - 1.0) > 0.1
 
 
 def test_profile_error_is_taken_at_the_particles_positions(tmp_path):

@@ -32,18 +32,14 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                             "centres) with h = 1.3 dx: the Radioss scheme keeps a "
                             "near-wall velocity excess; tolerance stated for H/dx = "
                             "40 (issue 7)",
-        "dp/dx": "-15 % to +26 % between decks that differ by rounding (+28 % at the "
-                 "default h; acoustic standing wave in the window; issue 7)",
+        "dp/dx": "+14 % (session 17, frames at every phase of the injection; -15 % to "
+                 "+26 % before, between decks that differ by rounding): the Radioss "
+                 "scheme's near-wall velocity excess, and the acoustic standing wave in "
+                 "the window 1.1 H long (issue 7)",
         "mass rate outlet": "0.2 % to 0.7 % off with rounding-level changes of the solver: "
                             "the outlet rate swings between 1.96 and 2.10 over 0.2 s windows "
                             "while the inlet gives 1.993-1.998, so its mean over the 0.6 s "
                             "window of the default run is not resolved to 0.5 % (issue 7)"},
-    "OB-5-shift-10": {
-        "dp/dx": "-44 % with /SPH/SHIFT A = 0.05 (+1.2 % with A = 0.01, -67 % with A = "
-                 "0.03): the shift's velocity transfer is not momentum-conserving, "
-                 "and in the default window (1.1 H long) one frame's slope scatters "
-                 "by 7,900 Pa/m, 3.3 times the exact gradient (validation/FINDINGS.md, "
-                 "OB-5; issue 7)"},
     "C-2-base-20": {q: "surge front 12-17 % ahead of the experiment: a constant time lag "
                        "of 0.30 in T built up while the experiment's gate opens, front "
                        "speed within 1.6 % (issue 3)"

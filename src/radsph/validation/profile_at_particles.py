@@ -30,7 +30,6 @@ from pathlib import Path
 
 import numpy as np
 
-from radsph.validation import metrics as mt
 from radsph.validation.cases import ob5_poiseuille as ob5
 
 
@@ -38,15 +37,8 @@ def run_folder_frames(folder: Path) -> tuple[dict, list[tuple[np.ndarray, np.nda
     """``case.json`` of a validation run folder and the (z, u_x) of its window's particles
     (outside the inlet and outlet zones) in the frames of the last averaging time."""
     setup = json.loads((folder / "case.json").read_text())
-    lo, hi = setup["window"]
     result = types.SimpleNamespace(out_dir=str(folder))
-    frames = []
-    for fr in mt.animation_frames(result, setup["tstop"] - setup["t_avg"], ("VEL", "ZONE")):
-        # the window of ob5_poiseuille.measure
-        x = fr["x"]
-        k = (x[:, 0] > lo) & (x[:, 0] < hi) & (fr["ZONE"] == 0)
-        frames.append((x[k, 2], fr["VEL"][k, 0]))
-    return setup, frames
+    return setup, [(fr["x"][k, 2], fr["u"][k]) for fr, k in ob5.window_frames(result, setup)]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -109,6 +109,15 @@ made again.  Shift: profile L2 0.0096 / 0.0069 / 0.0034 / 0.0012 at H/dx = 10 / 
 40 (order 1.41 from 12 to 20, 1.53 from 20 to 40), dp/dx -44 / +2.3 / +13.4 / +3.4 %, the
 pressure along the channel carrying a ripple of 15 dx that stands still
 (validation/FINDINGS.md, OB-5, session 16).
+
+Session 17: that ripple is the sound the inlet makes, one small pressure wave per injected
+layer (period T = dx / U, wavelength (c0 + U) T = 16 dx), seen by frames taken every
+L / (40 U) = 4 T at H/dx = 20 and 8 T at 40: at one phase of the wave, so that their mean
+kept it (at 12 the interval is 2.4 T, five phases, and the mean cancelled it).  With the
+same run at 20 (shifting), 40 frames every 3.025 T, one per phase k/40, give dp/dx -2442
+Pa/m (+1.8 %; ripple rms 4 Pa) where 41 frames every 4 T give -2749 (+14.5 %, 110 Pa).
+The frames are now taken every T (m + 1/n) (``frame_schedule``) and the runs end on the
+last of the n frames averaged.
 """
 
 from __future__ import annotations
@@ -149,9 +158,25 @@ NU = U * H / RE
 C0 = 15.0
 START = {"inivel": True, "ramp": 0.0}   # start-up: fluid at U at t = 0; ramp time in H/U
 TOLERANCE = {"profile L2 error": 0.02, "dp/dx": 0.03, "mass rate": 0.005}
-# animation frames per flow-through time L/U: 40 sample the acoustic period 2 L/c0 about
-# 5 times (L/U / 40 against 2 L/c0 = 0.13 L/U) and the mean spans 7.5 periods
+# animation frames per flow-through time L/U, about: 40 sample the acoustic period 2 L/c0
+# about 5 times (L/U / 40 against 2 L/c0 = 0.13 L/U) and the mean spans 7.5 periods; their
+# phases against the injection period are spread evenly (``frame_schedule``)
 FRAMES_PER_FLOW_THROUGH = 40
+
+
+def frame_schedule(dx: float, t_flow: float) -> tuple[float, int]:
+    """``(anim_dt, n)``: the interval [s] and the number of the animation frames that are
+    averaged, over about ``t_flow``.  The inlet injects one layer every ``T = dx / U`` and
+    the pressure carries the sound that this radiates, of wavelength (c0 + U) dx / U,
+    16 dx here.  Frames at a whole multiple of ``T`` see it at one phase, standing still
+    (session 17, module docstring), so the interval is ``T (m + 1/n)``: the n frames then
+    sample every phase ``k / n`` of the injection once, and their mean cancels it.
+    ``m`` is the whole number of periods that 40 frames per ``t_flow`` would take, ``n``
+    the count that makes ``n`` intervals about ``t_flow`` long."""
+    period = dx / U
+    m = max(1, int(t_flow / (FRAMES_PER_FLOW_THROUGH * period)))
+    n = max(2, int(round((t_flow / period - 1.0) / m)))
+    return period * (m + 1.0 / n), n
 
 
 def entrance_length() -> float:
@@ -164,7 +189,9 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     nz = resolution
     long = resolution > RESOLUTIONS["default"][-1]
     L = (8.0 if long else 6.0) * H
-    tstop = (3.0 if long else 2.0) * L / U
+    anim_dt, n_frames = frame_schedule(dx, L / U)
+    # the last of the n frames at the end of the run (the end a whole number of intervals)
+    tstop = np.ceil((3.0 if long else 2.0) * L / U / anim_dt) * anim_dt
     mp = RHO0 * dx**3
     shifted = variant == "shift"
     title = f"{TITLE}, H/dx = {resolution}" + (f", /SPH/SHIFT A = {SHIFT_A:g}" if shifted else "")
@@ -198,10 +225,10 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     b.add_reserve(1, RESERVE_MARGIN * n_seg * U * tstop / dx + n_seg)
     dt = estimate_dt(h, C0, AV_WATER, NU)
     window = (1.2 * entrance_length() + 0.5 * H, L - 1.5 * H)
-    t_avg = L / U
+    t_avg = n_frames * anim_dt
     b.finish(tstop, dt_th=max(dt, tstop / 2000), dt_est=dt,
-             anim_dt=t_avg / FRAMES_PER_FLOW_THROUGH, dx=dx, h=h, c0=C0, L=L, H=H,
-             nu=NU, window=window, t_avg=t_avg, area=H * NY * dx, sections=sections,
+             anim_dt=anim_dt, dx=dx, h=h, c0=C0, L=L, H=H, nu=NU, window=window,
+             t_avg=t_avg, n_frames=n_frames, area=H * NY * dx, sections=sections,
              outlet=out)
     return b
 
@@ -222,13 +249,23 @@ def reference(setup: dict | None = None) -> dict:
                 curves={"u(z)": dict(x=z, y=profile(z))})
 
 
+def window_frames(result, setup: dict) -> list[tuple[dict, np.ndarray]]:
+    """``(frame, rows)`` per averaged frame (``_frames``): ``rows`` marks its particles in
+    the developed window, outside the inlet and outlet zones, where the profile and dp/dx
+    are measured."""
+    lo, hi = setup["window"]
+    return [(fr, (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["zone"] == 0))
+            for fr in _frames(result, setup)]
+
+
 def _frames(result, setup: dict) -> list[dict]:
-    """Particle fields (x, u, p, zone) of the animation frames of the last flow-through time,
-    or of the final state when the run left no frames."""
+    """Particle fields (x, u, p, zone) of the last ``n_frames`` animation frames (those after
+    ``tstop - t_avg``: ``frame_schedule``), or of the final state when the run left no
+    frames."""
+    start = setup["tstop"] - setup["t_avg"] + 0.5 * setup["anim_dt"]
     frames = [dict(t=fr["t"], x=fr["x"], u=fr["VEL"][:, 0], p=fr["P"], zone=fr["ZONE"])
-              for fr in mt.animation_frames(result, setup["tstop"] - setup["t_avg"],
-                                            ("VEL", "P", "ZONE"))]
-    if not frames:
+              for fr in mt.animation_frames(result, start, ("VEL", "P", "ZONE"))]
+    if not frames and getattr(result, "state", None) is not None:
         f = mt.active_fields(result.state)
         frames.append(dict(t=np.nan, x=f["x"], u=f["v"][:, 0], p=f["p"], zone=f["zone"]))
     return frames
@@ -266,16 +303,14 @@ def measure(result, setup: dict) -> dict:
     lo, hi = setup["window"]
     dx = setup["dx"]
     xe = np.arange(lo, hi + dx / 2, dx)
-    frames = _frames(result, setup)
-    window = [(fr, (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["zone"] == 0))
-              for fr in frames]
+    window = window_frames(result, setup)
     e = profile_errors([(fr["x"][k, 2], fr["u"][k]) for fr, k in window], H,
                        int(round(H / dx)), profile)
     xc, pm = mt.binned_frame_mean(((fr["x"][k, 0], fr["p"][k]) for fr, k in window), xe)
     ok = e["ok"]
     out: dict = dict(curves={"u(z)": dict(x=e["z"], y=e["u"], xlabel="z [m]",
                                           ylabel="u [m/s]")},
-                     n_frames=len(frames))
+                     n_frames=len(window))
     out["profile_l2"] = e["own_position"]
     out["profile_l2_slab_centre"] = e["slab_centre"]
     out["u_c"] = float(np.interp(0.5 * H, e["z"][ok], e["u"][ok])) if ok.any() else np.nan
@@ -293,7 +328,8 @@ def measure(result, setup: dict) -> dict:
 
 def compare(measured: dict, ref: dict) -> list[mt.Row]:
     n = measured.get("n_frames", 1)
-    avg = f"mean of {n} frames over the last L/U" if n > 1 else "final state"
+    avg = (f"mean of {n} frames over the last L/U, every phase of the injection"
+           if n > 1 else "final state")
     rows = [mt.norm_row("profile L2 error", measured["profile_l2"],
                         TOLERANCE["profile L2 error"],
                         f"tolerance stated at H/dx = 40; exact u at each particle's z; "
