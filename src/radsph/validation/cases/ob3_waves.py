@@ -307,8 +307,13 @@ def measure(result, setup: dict) -> dict:
         t0 = setup["t_window"]
         head = L - C0 * t0
         lo, hi = head + 0.3 * (L - head), L - 3 * h
+        # one period: the FRAMES_3B frames of the grid k anim_dt nearest to [t0, tstop) (not
+        # a final frame at tstop, which has the phase of the first)
+        half = 0.5 * setup["anim_dt"]
+        t_end = t0 + FRAMES_3B * setup["anim_dt"] - half
         frames = [dict(t=fr["t"], x=fr["x"][:, 0], u=fr["VEL"][:, 0], zone=fr["ZONE"])
-                  for fr in mt.animation_frames(result, t0, ("VEL", "ZONE"))]
+                  for fr in mt.animation_frames(result, t0 - half, ("VEL", "ZONE"))
+                  if fr["t"] < t_end]
         if not frames:   # no output folder: the final state
             frames = [dict(t=np.nan, x=x, u=f["v"][:, 0], zone=f["zone"])]
         means = []
