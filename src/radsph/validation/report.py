@@ -92,12 +92,9 @@ def heading_anchor(heading: str) -> str:
 
 
 def findings_sections(path: Path) -> list[str]:
-    """The level-2 headings of the findings page, in page order (none without the page)."""
-    try:
-        text = Path(path).read_text()
-    except OSError:
-        return []
-    return [line[3:].strip() for line in text.splitlines() if line.startswith("## ")]
+    """The level-2 headings of the findings page, in page order."""
+    return [line[3:].strip() for line in Path(path).read_text().splitlines()
+            if line.startswith("## ")]
 
 
 def names_case(heading: str, case: str) -> bool:
