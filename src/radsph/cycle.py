@@ -142,6 +142,9 @@ class Simulation:
         self.shell_dt = shell_time_step(
             model, self.nodes.x, exclude=deactivated_shells(model, self.rbodies))
         self.walls = Walls(self.rwalls, self.contacts, self.rbodies)
+        # /ANIM/VECT/CONT: the wall force on each particle (SPHBCS normal part, TYPE7
+        # contact, RWALL), computed only when a frame will show it
+        self.backend.wall_contact = "CONT" in [k.strip().upper() for k in model.engine.anim_vect]
         # nodes that are not particles (walls, surfaces, rigid-body main nodes): the only
         # rows of the node arrays the cycle works on (a particle moves in self.state)
         self.other_nodes = np.flatnonzero(self.nodes.particle_row < 0)
@@ -230,6 +233,8 @@ class Simulation:
         nodes.a[self.other_nodes] = 0.0
         for contact in self.contacts:  # meshed walls: forces before a = F/m
             contact.compute_forces(s, nodes, t, dt1)
+            if be.wall_contact:
+                contact.add_contact_forces(be.contact_force)
         for body in self.rbodies:
             body.gather_forces(nodes, s)
         tic = self._timed("walls", tic)
@@ -310,6 +315,8 @@ class Simulation:
             self.work_loads += iv.apply(s, nodes, t, dt2, dt12)
         for wall in self.rwalls:
             self.work_loads += wall.apply(s, nodes, dt2, dt12)
+            if self.backend.wall_contact:
+                wall.add_contact_forces(self.backend.contact_force, dt12)
         for body in self.rbodies:
             body.set_velocities(nodes, s, dt12)
 

@@ -98,11 +98,9 @@ def test_crossed_particle_rebounds(ilev):
     assert st.sig[i, 5] == -7.0
 
 
-def test_hydrostatic_state_in_a_box_of_planes_is_balanced():
-    """A column at its hydrostatic pressure between five SLIDE planes: the pressure force
-    balances the weight in the interior (Order 0).  The first layer gets half the support
-    force, a property of mirror ghosts (the ghost carries the particle's own pressure)."""
-    dx, nx, nz, g, K = 0.01, 6, 20, 9.81, 2e5
+def _hydrostatic_column_forces(dx, nx, nz, g, body_force=False, wall_contact=False, K=2e5):
+    """Forces on an nx x nx x nz column at its hydrostatic pressure (Order 0, linear EOS of
+    bulk modulus K) between five SLIDE planes: the floor z = 0 and four sides."""
     L, H = nx * dx, nz * dx
     x = lattice(nx, nx, nz, dx)
     st = make_state(x, 1.1225 * dx, dx=dx, order=0, eos=(0, K, 0, 0, 0, 0, 0, 0, 0))
@@ -113,11 +111,23 @@ def test_hydrostatic_state_in_a_box_of_planes_is_balanced():
     st.rho[:] = 1000 * (1 + p / K)
     st.sig[:, :3] = -p[:, None]
     be = CpuBackend(st, None, planes)
+    be.wall_contact = wall_contact
+    if body_force:
+        be.body_force = np.array([0.0, 0.0, -g])
     be.resort(st)
     be.classify(st)
     be.correction(st)
     be.mirror_ghost_stress(st)
     be.forces(st)
+    return st, be
+
+
+def test_hydrostatic_state_in_a_box_of_planes_is_balanced():
+    """A column at its hydrostatic pressure between five SLIDE planes: the pressure force
+    balances the weight in the interior (Order 0).  The first layer gets half the support
+    force, a property of mirror ghosts (the ghost carries the particle's own pressure)."""
+    dx, nz, g = 0.01, 20, 9.81
+    st, _ = _hydrostatic_column_forces(dx, 6, nz, g)
     support = st.a[:, 2] / (st.mass * g)
     layer = np.rint(st.x[:, 2] / dx - 0.5).astype(int)
     assert np.all(np.abs(st.a[:, :2]) < 1e-9 * np.abs(st.a[:, 2]).max())   # no side force
@@ -208,3 +218,62 @@ def test_wall_reactions_balance_the_forces_on_the_fluid(order, xi_stab, tied):
     assert np.max(np.abs(walls + fluid)) <= 1e-12 * scale
     # each plane is pushed outwards (-n) by the compressed fluid
     assert np.all(np.einsum("kd,kd->k", be.wall_force, np.eye(3)) < 0.0)
+
+
+@pytest.mark.parametrize("order, xi_stab, tied", [(0, 0.0, False), (0, 0.0, True),
+                                                (1, 0.0, False), (0, 0.2, False)])
+def test_wall_contact_force_sums_to_minus_the_normal_reactions(order, xi_stab, tied):
+    """``/ANIM/VECT/CONT`` (``wall_contact``): the normal part of the ghost forces on each
+    particle.  Summed over the particles, its component along each plane's normal is
+    minus that plane's normal reaction (to rounding), for single, edge and corner images
+    and both force kernels; asking for it leaves the forces as they were, bit for bit.
+    Particles out of reach of every plane get none."""
+    dx = 0.1
+    x = lattice(5, 5, 5, dx)
+    x += np.random.default_rng(3).uniform(-0.2 * dx, 0.2 * dx, x.shape)
+    planes = SymmetryPlanes(origin=np.zeros((3, 3)), normal=np.eye(3), tied=[tied] * 3,
+                            ilev=[1] * 3)
+    forces = {}
+    for want in (False, True):
+        st = make_state(x, 1.3 * dx, dx=dx, order=order, qa=2.0, qb=1.0, nu=1e-2,
+                        xi_stab=xi_stab, eos=(0.0, 2.2e6, 0, 0, 0, 0, 0, 0, 0))
+        X, Y, Z = x.T
+        st.v[:] = np.stack([-0.3 * X + 0.5 * Y, -0.2 * Y + 0.1 * Z, -0.7 * Z + 0.3 * X], axis=1)
+        st.c[:] = 40.0
+        be = CpuBackend(st, None, planes)
+        be.wall_contact = want
+
+        def varying_pressure(s, x_row=X):
+            s.sig[:, :3] -= 1e4 * (1.0 + x_row)[:, None]
+
+        backend_pass(st, be, 1e-4, after_material=varying_pressure)
+        forces[want] = (st.a.copy(), be.wall_force.copy())
+    assert np.array_equal(forces[False][0], forces[True][0])
+    assert np.array_equal(forces[False][1], forces[True][1])
+    cont = be.contact_force
+    assert cont.shape == (st.n, 3)
+    normal_reaction = np.einsum("kd,kd->k", be.wall_force, np.eye(3))
+    scale = np.abs(cont).sum()
+    assert np.max(np.abs(cont.sum(axis=0) + normal_reaction)) <= 1e-12 * scale
+    far = np.all(st.x > 2.0 * 1.3 * dx + 0.2 * dx, axis=1)   # beyond 2 h of every plane
+    assert far.any() and np.all(cont[far] == 0.0)
+    near = np.any(st.x < 1.3 * dx, axis=1)   # within h of a plane
+    assert near.any() and np.all(np.abs(cont[near]).sum(axis=1) > 0.0)
+
+
+def test_floor_pressure_from_the_wall_contact_force_is_hydrostatic():
+    """A column at its hydrostatic pressure between five SLIDE planes, with the ghosts'
+    hydrostatic pressure (body force): the floor's share of ``/ANIM/VECT/CONT`` over its
+    area is rho g H within 3 % (the free surface's top layers are not balanced), the side
+    walls' normal forces cancel, and the whole is the net force on the fluid (pairs
+    between particles cancel)."""
+    dx, nx, nz, g = 0.01, 6, 20, 9.81
+    st, be = _hydrostatic_column_forces(dx, nx, nz, g, body_force=True, wall_contact=True)
+    L, H = nx * dx, nz * dx
+    cont = be.contact_force
+    floor_p = cont[:, 2].sum() / L**2
+    assert floor_p == pytest.approx(1000 * g * H, rel=0.03)
+    assert abs(cont[:, 0].sum()) <= 1e-12 * np.abs(cont[:, 0]).sum()
+    assert abs(cont[:, 1].sum()) <= 1e-12 * np.abs(cont[:, 1]).sum()
+    assert np.allclose(cont.sum(axis=0), st.a.sum(axis=0), rtol=1e-12,
+                       atol=1e-12 * np.abs(st.a).sum())

@@ -299,6 +299,53 @@ def test_ob8_jet_compare():
     assert not passes(ob8_jet.compare(measured, ref))
 
 
+def test_ob8_plate_pressure_probes_read_the_force_per_area():
+    """A plate loaded by p(x) = q Cp_exact(x/b), carried by particles of spacing dx/40
+    (jittered) with CONT z = p dA: the 2 h probes read p back (to the probe's averaging
+    and one particle more or less), the stagnation probe reads q; a load 10 % too high
+    fails the Cp row at b/dx = 30."""
+    meta = ob8_jet.build(30).meta
+    ref = ob8_jet.reference(meta)
+    q = 0.5 * 1000.0 * ob8_jet.V**2
+    dx, h, width = meta["dx"], meta["h"], meta["width"]
+    rng = np.random.default_rng(5)
+    frames = []
+    for _ in range(3):
+        spacing = dx / 40
+        x = np.arange(-meta["X"] + spacing / 2, meta["X"], spacing)
+        x += rng.uniform(-0.3 * spacing, 0.3 * spacing, x.size)
+        x3 = np.zeros((x.size, 3))
+        x3[:, 0] = x
+        cont = np.zeros_like(x3)
+        cont[:, 2] = q * np.interp(x / ob8_jet.B, ref["xb"], ref["cp"]) * spacing * width
+        frames.append((x3, np.zeros(x.size), cont))
+    xc = dx * np.arange(-50, 51)
+    p = ob8_jet.plate_pressure(frames, xc, 2 * h, width)
+    exact = q * np.interp(xc / ob8_jet.B, ref["xb"], ref["cp"])
+    assert np.max(np.abs(p - exact)) / q < 0.01
+    assert p[50] / q == pytest.approx(1.0, abs=0.005)
+    measured = dict(xb=xc / ob8_jet.B, cp=p / q, force=ref["force"], cp_stag=p[50] / q,
+                    rates={"right": ref["half_rate"], "left": ref["half_rate"]})
+    assert passes(ob8_jet.compare(measured, ref))
+    measured["cp"] = measured["cp"] * 1.1
+    assert not passes(ob8_jet.compare(measured, ref))
+
+
+def test_ob8_frames_sample_every_phase_of_the_injection_once():
+    """The n frames of the window see the injection (period dx/V) at n distinct phases
+    k/n, span about 10 b/V, and the last is at the end of the run."""
+    for res in (10, 20, 30):
+        meta = ob8_jet.build(res).meta
+        period = meta["dx"] / ob8_jet.V
+        n, dt = meta["n_frames"], meta["anim_dt"]
+        times = meta["anim_start"] + dt * np.arange(n)
+        assert times[-1] == pytest.approx(meta["tstop"], rel=1e-12)
+        assert 95 <= n <= 105
+        assert n * dt == pytest.approx(10 * ob8_jet.B / ob8_jet.V, rel=0.02)
+        phase = np.sort(np.round(((times - times[0]) / period) % 1.0 * n)) % n
+        assert np.array_equal(np.sort(phase), np.arange(n))
+
+
 def test_ob8_interval_mean_weights_records_by_their_intervals():
     """The SPHBCS force columns hold the mean over the interval ending at each record."""
     t = np.array([0.0, 1.0, 3.0, 4.0])

@@ -66,6 +66,36 @@ def test_column_rests_on_shell_floor_and_reaction_is_weight(tmp_path, steps):
     assert abs(mean / weight - 1.0) < 0.01, (mean, weight)
 
 
+def test_wall_contact_force_of_the_column_carries_its_weight(tmp_path):
+    """``/ANIM/VECT/CONT`` on the column: in every cycle the particles' contact forces sum
+    to minus the reactions of the shell floor (TYPE7) and of the four SLIDE planes (their
+    normal parts); over the settled run the vertical sum carries the weight to 1 %, and
+    the frame's ``CONT`` array is the backend's array on the active particles."""
+    from radsph.output.anim import AnimWriter
+
+    path = column_on_floor(tmp_path)
+    sim, setup = _sim(path)
+    sim.backend.wall_contact = True
+    weight = setup["mass"] * setup["g"]
+    steps = 2500
+    t, cz = np.zeros(steps), np.zeros(steps)
+    for k in range(steps):
+        sim.step()
+        cont = sim.backend.contact_force
+        total = cont.sum(axis=0)
+        floor = sim.walls.contacts[0].reaction
+        planes = sim.backend.wall_force
+        normal = np.einsum("kd,kd->k", planes, sim.planes.normal)[:, None] * sim.planes.normal
+        scale = np.abs(cont).sum() + 1e-30
+        assert np.max(np.abs(total + floor + normal.sum(axis=0))) <= 1e-9 * scale, k
+        t[k], cz[k] = sim.time, total[2]
+    assert abs(_time_average(t, cz, 0.4 * t[-1]) / weight - 1.0) < 0.01
+    writer = AnimWriter(sim.model, tmp_path, "ROOT")
+    writer.vect = ["CONT"]
+    mesh = writer.particle_mesh(sim)
+    assert np.array_equal(mesh.point_data["CONT"], sim.backend.contact_force[_active(sim)])
+
+
 def test_column_falls_through_the_floor_without_contact(tmp_path):
     path = column_on_floor(tmp_path)
     *_, zmin = _run_column(path, 400, contact=False)

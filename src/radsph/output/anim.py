@@ -8,7 +8,11 @@ Each frame holds the **active** particles only, as VTK vertex cells, with point 
 * ``/ANIM/ELEM`` scalars: ``DENS`` (rho), ``P`` (-(sxx+syy+szz)/3), ``ENER`` (EINT / rho as
   Radioss ``dfunc0``), ``VONM``, ``SIGX SIGY SIGZ SIGXY SIGYZ SIGZX``, ``EPSP``/``TEMP``/
   ``HOUR`` (0 for the fluid laws), ``MASS``, ``VOL`` (initial volume);
-* ``/ANIM/VECT`` vectors: ``VEL`` (v), ``ACC`` (a), ``DISP`` (x - starter position).
+* ``/ANIM/VECT`` vectors: ``VEL`` (v), ``ACC`` (a), ``DISP`` (x - starter position),
+  ``CONT`` (the force of the walls on the particle in the cycle that wrote the frame [M L
+  T^-2]: the part of its ``/SPHBCS`` ghost forces normal to each plane, its
+  ``/INTER/TYPE7`` contact force and its ``/RWALL`` impulse over DT12; binned along a wall
+  and divided by the bin's area it is the pressure the wall takes).
 
 Frames are numbered from 0001 (Radioss ``A001``).  A frame is written at the first cycle with
 ``t >= Tstart + k Tfreq``; with ``Tfreq = 0`` only the first and the last states are written.
@@ -27,7 +31,7 @@ import numpy as np
 
 SCALARS = ("EPSP", "DENS", "ENER", "TEMP", "P", "VONM", "SIGX", "SIGY", "SIGZ", "SIGXY",
            "SIGYZ", "SIGZX", "HOUR", "MASS", "VOL")
-VECTORS = ("VEL", "ACC", "DISP")
+VECTORS = ("VEL", "ACC", "DISP", "CONT")
 
 
 def pressure(sig: np.ndarray) -> np.ndarray:
@@ -155,6 +159,10 @@ class AnimWriter:
                 pd[key] = np.ascontiguousarray(st.a[act], dtype=np.float64)
             elif key == "DISP":
                 pd[key] = points - self._starter_positions(sim, st.node_id[act])
+            elif key == "CONT":
+                cont = sim.backend.contact_force
+                pd[key] = (np.ascontiguousarray(cont[act], dtype=np.float64)
+                           if cont.shape[0] == st.n else np.zeros((n, 3)))
         return meshio.Mesh(points, cells, point_data=pd)
 
     def _part_id_table(self, st) -> np.ndarray:

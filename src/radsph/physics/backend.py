@@ -182,6 +182,11 @@ class CpuBackend:
         self.nneigh = max(int(_sphglo_get(sphglo, "Nneigh", 240)), 1)
         self.planes = planes if planes is not None else gh.SymmetryPlanes()
         self.images = gh.build_images(self.planes)
+        self._normal_proj = gh.normal_projectors(self.images.members, self.planes.normal)
+        # /ANIM/VECT/CONT: the normal wall force on each particle at the last force pass
+        # (``wall_contact``, set by the cycle when an output asks for it) [M L T^-2]
+        self.wall_contact = False
+        self.contact_force = np.zeros((0, 3))
         # body-force acceleration (gravity) for the hydrostatic ghost pressure; set by
         # the cycle each step (zero: plain mirror ghosts)
         self.body_force = np.zeros(3)
@@ -591,7 +596,8 @@ class CpuBackend:
                 forces_records_kernel(nb.nbr_start, nb.nbr_end, nb.nbr, rec, lay,
                                       float(self.qa_tab[0]), float(self.qb_tab[0]),
                                       state.active, max_neighbours(nb.nbr_start, nb.nbr_end),
-                                      state.a, self.pvis, self.pmv, g.plane, wall)
+                                      state.a, self.pvis, self.pmv, g.plane, wall,
+                                      self._normal_proj, self._contact_rows(state))
             self._wall_reactions(wall)
             self._force_records = (rec, lay)
             return
@@ -614,7 +620,8 @@ class CpuBackend:
                           state.dalpha, state.B, self._has_b, state.sig, g.dalpha, g.B, g.sig,
                           state.part, self.qa_tab, self.qb_tab, state.active, self.use_stab,
                           rstab, grstab, sstab, nu_tab, g.v, morris, state.a, self.pvis,
-                          self.pmv, g.plane, wall)
+                          self.pmv, g.plane, wall, self._normal_proj,
+                          self._contact_rows(state))
         self._wall_reactions(wall)
 
     def shift(self, state: ParticleState, coef: float) -> None:
@@ -639,6 +646,15 @@ class CpuBackend:
         wall = self._scratch("wall_sums", ((state.n + BLOCK - 1) // BLOCK, n_img, 3))
         wall.fill(0.0)
         return wall
+
+    def _contact_rows(self, state: ParticleState) -> np.ndarray:
+        """``self.contact_force`` (n, 3), which the kernels zero and fill, when
+        ``wall_contact`` is set; else 0 rows, which they skip."""
+        if self.wall_contact:
+            if self.contact_force.shape[0] != state.n:
+                self.contact_force = np.zeros((state.n, 3))
+            return self.contact_force
+        return self._scratch("no_contact_rows", (0, 3))
 
     def _wall_reactions(self, wall: np.ndarray) -> None:
         """``self.image_force`` (M, 3): the force of the fluid on the ghosts of each mirror

@@ -31,6 +31,10 @@ Wall reactions: for every ghost neighbour ``j'`` the kernels also add ``-F_{i <-
 ``wall[block of i, image of j']``, the force of the fluid on that mirror image, pair by
 pair in a loop of their own (``wall_pair_force``, ``ghost_pairs_general``) so that the sums
 of ``F_i`` keep their order and their bits; the backend turns the images into planes.
+When an output asks for it (``/ANIM/VECT/CONT``), the same loop adds the normal part of
+each ghost force to the row's wall force ``cont[i] += sum_k (F_{i <- j'}.n_k) n_k``
+(planes ``k`` of the ghost's image), whose sum over the rows is minus the planes' normal
+reactions.
 
 ``qa``, ``qb`` are the means of the two particles' part values (equal within a part; the
 mean keeps the pair force antisymmetric across parts).  Output: forces [M L T^-2]
@@ -200,14 +204,25 @@ def general_gradients(g0, g1, g2, w, gm, dai0, dai1, dai2, aj, da, hb, bj):
     return gi0, gi1, gi2, gj0, gj1, gj2
 
 
+@njit(cache=True, inline="always")
+def wall_contact_force(cont, i, pm, f0, f1, f2):
+    """``cont[i] += pm f`` [M L T^-2]: the normal part ``sum_k (f.n_k) n_k`` of the force
+    ``f`` of one ghost on particle ``i``, ``pm = sum_k n_k n_k^T`` over the planes of the
+    ghost's image (``ghosts.normal_projectors``)."""
+    cont[i, 0] += pm[0, 0] * f0 + pm[0, 1] * f1 + pm[0, 2] * f2
+    cont[i, 1] += pm[1, 0] * f0 + pm[1, 1] * f1 + pm[1, 2] * f2
+    cont[i, 2] += pm[2, 0] * f0 + pm[2, 1] * f1 + pm[2, 2] * f2
+
+
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def ghost_pairs_general(i, blk, n, nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass,
                         vol, sw, c, alpha, dalpha, bmat, has_b, sig, gdalpha, gb, gsig, part,
                         qa_tab, qb_tab, active, use_stab, rstab, grstab, sstab, nu_tab, gvm,
-                        use_morris, gimage, wall):
+                        use_morris, gimage, wall, proj, cont):
     """``wall[blk, m] -= F_{i <- j'}`` for every ghost neighbour ``j'`` of row ``i``: the
     pair terms of ``forces_kernel`` (stress, Morris, Xi_Stab, artificial viscosity) for one
-    pair at a time."""
+    pair at a time; with a ``cont`` of n rows also ``cont[i] += proj[m] F_{i <- j'}``
+    (``wall_contact_force``)."""
     si = row_stress(sig, i, nu_tab[part[i]] > 0.0)
     mui = rho[i] * nu_tab[part[i]]
     al = alpha[i]
@@ -274,13 +289,15 @@ def ghost_pairs_general(i, blk, n, nbr_start, nbr_end, nbr, x, v, gx, gv, gowner
         wall[blk, img, 0] -= f0
         wall[blk, img, 1] -= f1
         wall[blk, img, 2] -= f2
+        if cont.shape[0] > 0:
+            wall_contact_force(cont, i, proj[img], f0, f1, f2)
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, vol, sw, c,
                   alpha, dalpha, bmat, has_b, sig, gdalpha, gb, gsig, part, qa_tab, qb_tab,
                   active, use_stab, rstab, grstab, sstab, nu_tab, gvm, use_morris, force,
-                  pvis, pmv, gimage, wall):
+                  pvis, pmv, gimage, wall, proj, cont):
     """``sig_i`` and ``R_i`` are applied once to the sums of their gradients
     (``F_i = sig_i sum vv G_i - sum vv sig_j G_j``); ``has_b[j]`` = 1 when ``B_j`` is not
     zero (Order 1), so Order -1/0 neighbours skip the matrix product.
@@ -290,7 +307,7 @@ def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, v
     ``gvm`` those of the Morris term; ``pmv`` its power (<= 0).  ``wall[blk, m]``: the
     force of the rows of block ``blk`` (``BLOCK`` rows) on the ghosts of image ``m``
     (``forces_records_kernel``), from a second loop over the row's ghosts that leaves the
-    sums of the first one as they were."""
+    sums of the first one as they were; ``cont``: as in ``forces_records_kernel``."""
     n = x.shape[0]
     n_img = wall.shape[1]
     for blk in prange((n + BLOCK - 1) // BLOCK):
@@ -298,6 +315,10 @@ def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, v
             force[i, 0] = 0.0
             force[i, 1] = 0.0
             force[i, 2] = 0.0
+            if cont.shape[0] > 0:
+                cont[i, 0] = 0.0
+                cont[i, 1] = 0.0
+                cont[i, 2] = 0.0
             pvis[i] = 0.0
             pmv[i] = 0.0
             if active[i] != 1:
@@ -438,7 +459,8 @@ def forces_kernel(nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h, rho, mass, v
                 ghost_pairs_general(i, blk, n, nbr_start, nbr_end, nbr, x, v, gx, gv, gowner, h,
                                     rho, mass, vol, sw, c, alpha, dalpha, bmat, has_b, sig,
                                     gdalpha, gb, gsig, part, qa_tab, qb_tab, active, use_stab,
-                                    rstab, grstab, sstab, nu_tab, gvm, use_morris, gimage, wall)
+                                    rstab, grstab, sstab, nu_tab, gvm, use_morris, gimage, wall,
+                                    proj, cont)
             s0, s1, s2, s3, s4, s5 = row_stress(sig, i, nu_tab[part[i]] > 0.0)
             f0 = (s0 * t0 + s3 * t1 + s5 * t2) - q0 + fv0
             f1 = (s3 * t0 + s1 * t1 + s4 * t2) - q1 + fv1
@@ -648,7 +670,7 @@ def wall_pair_force(buf, k, row, uniform_q, isotropic, corrected, morris):
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath=FASTMATH)
 def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, nmax, force,
-                          pvis, pmv, gimage, wall):
+                          pvis, pmv, gimage, wall, proj, cont):
     """``forces_kernel`` for B = 0 and no Xi_Stab, reading neighbours from ``rec``
     (``pack_force_records``, laid out by ``lay``); blocks and neighbour buffer: pairs.py.
     The viscous term is branch-free: ``mu = min(0, .)`` makes ``Pi = 0`` for separating
@@ -660,7 +682,9 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, n
 
     ``wall[blk, m]`` receives the force of the fluid rows of block ``blk`` on the ghosts of
     image ``m`` (``gimage[g]``: the image of ghost ``g``), i.e. minus the pair forces
-    ``F_{i <- j'}`` of those ghosts (``wall_pair_force``); ``wall`` of zero images skips it."""
+    ``F_{i <- j'}`` of those ghosts (``wall_pair_force``); ``wall`` of zero images skips it.
+    ``cont`` (n, 3), or 0 rows when no output asks for it: the normal wall force on each
+    row, ``sum proj[m] F_{i <- j'}`` over its ghosts (``wall_contact_force``)."""
     n = force.shape[0]
     n_img = wall.shape[1]
     o_q = lay[LAY_Q]
@@ -679,6 +703,10 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, n
             force[i, 0] = 0.0
             force[i, 1] = 0.0
             force[i, 2] = 0.0
+            if cont.shape[0] > 0:
+                cont[i, 0] = 0.0
+                cont[i, 1] = 0.0
+                cont[i, 2] = 0.0
             pvis[i] = 0.0
             pmv[i] = 0.0
             if active[i] != 1:
@@ -739,6 +767,8 @@ def forces_records_kernel(nbr_start, nbr_end, nbr, rec, lay, qa0, qb0, active, n
                     wall[blk, img, 0] -= p0
                     wall[blk, img, 1] -= p1
                     wall[blk, img, 2] -= p2
+                    if cont.shape[0] > 0:
+                        wall_contact_force(cont, i, proj[img], p0, p1, p2)
             t0 = 0.0
             t1 = 0.0
             t2 = 0.0

@@ -134,6 +134,18 @@ def plane_reactions(image_force: np.ndarray, members: np.ndarray,
     return out
 
 
+def normal_projectors(members: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Per image (M, 3, 3), ``sum_k n_k n_k^T`` over its planes ``k`` (unit normals): the
+    part of a ghost's force that ``plane_reactions`` books as normal to the planes."""
+    out = np.zeros((members.shape[0], 3, 3))
+    for m in range(members.shape[0]):
+        for k in members[m]:
+            if k >= 0:
+                nk = normals[k] / np.linalg.norm(normals[k])
+                out[m] += np.outer(nk, nk)
+    return out
+
+
 def build_images(planes: SymmetryPlanes, parallel_tol: float = 1e-6) -> Images:
     """Single, edge and corner images of a set of planes (pairwise non-parallel only)."""
     kp = planes.n

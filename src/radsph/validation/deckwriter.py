@@ -587,12 +587,15 @@ def th_node(th_id: int, title: str, variables: Iterable[str],
 def engine_deck(runname: str, tstop: float, dt_th: float, anim_dt: float | None = None,
                 print_every: int = -100, dt_sphcel: tuple[float, float] | None = None,
                 anim_fields: Sequence[str] = ("DENS", "P"),
-                anim_vectors: Sequence[str] = ("VEL",), tfile: int = 4) -> list[str]:
-    """Engine deck ``ROOT_0001.rad``: /RUN, /TFILE, /ANIM/DT, /PRINT, /DT/SPHCEL, /END."""
+                anim_vectors: Sequence[str] = ("VEL",), tfile: int = 4,
+                anim_start: float = 0.0) -> list[str]:
+    """Engine deck ``ROOT_0001.rad``: /RUN, /TFILE, /ANIM/DT (frames from ``anim_start``
+    every ``anim_dt``), /PRINT, /DT/SPHCEL, /END."""
     out = ["#RADIOSS ENGINE", "/VERS/2026", f"/RUN/{runname}/1", f"{float(tstop)!r}",
            f"/TFILE/{tfile}", f"{float(dt_th)!r}", f"/PRINT/{int(print_every)}/1"]
     if anim_dt:
-        out += ["/ANIM/DT", f"0. {float(anim_dt)!r}"]
+        start = f"{float(anim_start)!r}" if anim_start else "0."
+        out += ["/ANIM/DT", f"{start} {float(anim_dt)!r}"]
         out += [f"/ANIM/ELEM/{f}" for f in anim_fields]
         out += [f"/ANIM/VECT/{f}" for f in anim_vectors]
     if dt_sphcel is not None:

@@ -712,6 +712,7 @@ class Contact7:
         self.n_contacts = 0
         self.dt_kinematic = np.inf
         self.dt_penalty = np.inf
+        self._applied = None
         if not self.active_at(t) or self.sec_nodes.size == 0:
             return
         rows, live, xs, vs, ms = self._gather(state, nodes)
@@ -728,6 +729,7 @@ class Contact7:
         if int(self.removed.sum()) != n_removed:
             self._warn_removed(prev)
         _add_forces(rows, live, self._Fsec, state.a)
+        self._applied = (rows, live)
         reaction = np.zeros(3)
         self.energy, self.n_contacts = _scatter_reaction(self.cand, self.segments, self._pF,
                                                          self._pH, self._pE, self._pOn,
@@ -735,6 +737,13 @@ class Contact7:
         self.reaction = reaction
         self.dt_kinematic = float(np.min(self._dt_kin))  # inf on the non-live rows
         self.dt_penalty = float(np.min(self._dt_pen))
+
+    def add_contact_forces(self, cont: np.ndarray) -> None:
+        """``cont[row] +=`` the contact force of this cycle on each secondary particle
+        [M L T^-2] (``/ANIM/VECT/CONT``); nothing when the interface was not active."""
+        if getattr(self, "_applied", None) is not None:
+            rows, live = self._applied
+            _add_forces(rows, live, self._Fsec, cont)
 
     def _warn_removed(self, prev: np.ndarray | None) -> None:
         new = self.removed != 0 if prev is None else (self.removed != 0) & (prev == 0)

@@ -44,6 +44,7 @@ class RigidWall:
         rows = rows[rows >= 0]
         rows = rows[state.active[rows] == 1]
         self.reaction[:] = 0.0
+        self._hit = None
         if rows.shape[0] == 0 or dt12 <= 0:
             return 0.0
         v, a, m = state.v[rows], state.a[rows], state.mass[rows]
@@ -79,8 +80,17 @@ class RigidWall:
         state.a[r] = anew
         state.v[r] = vnew_mid
         self.reaction[:] = impulse.sum(axis=0) / dt12
+        self._hit = (r, impulse)
         vafter = vnew_mid + anew * dt12
         return 0.5 * float(np.sum(m * (np.sum(vafter**2, 1) - np.sum(vt**2, 1))))
+
+    def add_contact_forces(self, cont: np.ndarray, dt12: float) -> None:
+        """``cont[row] -= impulse / DT12``: the wall's force on each particle it stopped
+        in the last ``apply`` [M L T^-2] (``/ANIM/VECT/CONT``)."""
+        hit = getattr(self, "_hit", None)
+        if hit is not None and dt12 > 0:
+            r, impulse = hit
+            cont[r] -= impulse / dt12
 
 
 def build_rigid_walls(model: Model) -> list[RigidWall]:

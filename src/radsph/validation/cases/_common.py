@@ -318,7 +318,9 @@ class CaseBuilder:
         m = self.meta
         starter = folder / "ROOT_0000.rad"
         starter.write_text(self.starter_text())
-        engine = dw.engine_deck("ROOT", m["tstop"], m["dt_th"], anim_dt=m.get("anim_dt"))
+        engine = dw.engine_deck("ROOT", m["tstop"], m["dt_th"], anim_dt=m.get("anim_dt"),
+                                anim_vectors=tuple(m.get("anim_vectors", ("VEL",))),
+                                anim_start=float(m.get("anim_start", 0.0)))
         (folder / "ROOT_0001.rad").write_text("\n".join(engine) + "\n")
         (folder / "case.json").write_text(json.dumps(_jsonable(m), indent=1))
         return starter

@@ -25,20 +25,24 @@ reaction, the time history ``SPHBCS/<plate>/FZ`` (the pair forces between the pa
 the plate's ghosts, pressure and artificial viscosity, as impulse over time) averaged over
 the window: with OUT-p at b/dx = 10 it is 11,998 N/m against rho V^2 b = 12,000 (0.02 %).
 The plate pressure and the stagnation Cp are means over the animation frames of the window
-(``FRAMES_PER_WINDOW``; a single state carries the acoustic noise of the impact, in which the
-stagnation Cp moved between 0.97 and 1.55 with rounding-level changes of the solver): Cp of
-the first particle layer (z < dx) in x-bins of width dx, and the mean over the particles
-within 2 h of the stagnation point.  Session 9: the integral of that first-layer pressure
-(the force of sessions 4-8, now an info row) is 13-14 % above rho V^2 b at b/dx = 10, 20 and
-30 while the reaction is exact.  The first layer's pressure is noisy from particle to
-particle (-0.5 q to 3 q in one state, q = rho V^2 / 2; a few particles stretched to
-rho = 940 are cut at Pmin = -0.5 q): the cut-off and the convex EOS raise the mean of the
-layer above the pressure that carries the jet (along the axis, p + rho |v|^2 / 2 stays within
-3 % of q down to z = 0.3 b and reaches 1.13 q in the first layer).  The flux split comes from
+(``FRAMES_PER_WINDOW``; a single state carries the acoustic noise of the impact).  Session
+18: the plate pressure is the force the plate takes per unit area, as a pressure tap reads
+it: the plate's share of ``/ANIM/VECT/CONT`` (the normal part of the ghost forces on each
+particle) summed over the particles of each x-bin of width dx, over dx times the slab's
+width; the stagnation Cp is that pressure over the strip |x| < 2 h (the README's probe of
+radius 2 h).  In each frame its integral is the plate's reaction of that cycle.  The
+particles' own pressure near the wall, the measure of sessions 4-17, is kept in info
+rows: the first layer (z < dx) in x-bins and the particles within 2 h of the stagnation
+point.  Its integral is 13-14 % above rho V^2 b at b/dx = 10, 20 and 30 while the
+reaction is exact: the first layer's pressure is noisy from particle to particle (-0.5 q
+to 3 q in one state, q = rho V^2 / 2; a few particles stretched to rho = 940 are cut at
+Pmin = -0.5 q), and the cut-off and the convex EOS raise the mean of the layer above the
+pressure that carries the jet (along the axis, p + rho |v|^2 / 2 stays within 3 % of q
+down to z = 0.3 b and reaches 1.13 q in the first layer; session 9).  The flux split comes from
 the outlet ``/TH/SPH_FLOW`` rates over the same window.  The Cp tolerance (0.05) is stated
 for b/dx >= 30 and only applied there.  Without frames (a result with no output folder) the
-final state is used and the rows say so; without the SPHBCS time history the force row
-fails.
+final state's particle pressure is used and the plate-pressure rows fail, as the force row
+does without the SPHBCS time history.
 """
 
 from __future__ import annotations
@@ -72,9 +76,23 @@ Z_IN = 4 * B
 # pulls the fluid into the outlet faster and faster and the run stops (ERROR 174).
 P_MIN = -1.0e5
 # animation frames over the averaging window 10 b/V (the acoustic period of the sheet
-# thickness, 2 b/c0, is 0.03 b/V: the frames sample the noise, they do not resolve it)
-FRAMES_PER_WINDOW = 20
+# thickness, 2 b/c0, is 0.03 b/V: the frames sample the noise, they do not resolve it);
+# about 100, the frame_schedule
+FRAMES_PER_WINDOW = 100
+LAYER_PANEL = "Cp(x/b), first particle layer (info)"
 TOLERANCE = {"force": 0.02, "stagnation Cp": 0.05, "Cp": 0.05, "flux split": 0.02}
+
+
+def frame_schedule(dx: float, t_window: float) -> tuple[float, int]:
+    """``(anim_dt, n)``: n frames every ``anim_dt`` [s] over about ``t_window``, the last at
+    the end of the run.  The inlet injects a layer every ``T = dx / V``; the interval is
+    ``T (m + 1/n)`` so that the n frames see each phase ``k / n`` of the injection once
+    (as OB-5's schedule), with ``m`` the whole periods that ``FRAMES_PER_WINDOW`` frames
+    per window would take."""
+    period = dx / V
+    m = max(1, int(t_window / (FRAMES_PER_WINDOW * period) + 1e-9))
+    n = max(2, int(round((t_window / period - 1.0) / m)))
+    return period * (m + 1.0 / n), n
 
 
 def build(resolution: int, variant="OUT-c") -> CaseBuilder:
@@ -110,10 +128,12 @@ def build(resolution: int, variant="OUT-c") -> CaseBuilder:
     b.add_reserve(1, RESERVE_MARGIN * n_inj + n_seg)
     dt = estimate_dt(h, C0, AV_WATER)
     n_steady = int((Z_IN * B + 2 * X * 0.5 * B) / dx**2 * NY)
-    b.finish(tstop, dt_th=max(dt, tstop / 2000), dt_est=dt,
-             anim_dt=10 * B / V / FRAMES_PER_WINDOW, n_max=n_steady, dx=dx, h=h, c0=C0,
+    anim_dt, n_frames = frame_schedule(dx, 10 * B / V)
+    b.finish(tstop, dt_th=max(dt, tstop / 2000), dt_est=dt, anim_dt=anim_dt,
+             anim_start=tstop - (n_frames - 1) * anim_dt, n_frames=n_frames,
+             n_max=n_steady, dx=dx, h=h, c0=C0,
              b=B, V=V, X=X, t_avg=10 * B / V, width=NY * dx, outlets=dict(right=right, left=left),
-             plate=plate)
+             plate=plate, anim_vectors=("VEL", "CONT"))
     return b
 
 
@@ -128,33 +148,45 @@ def reference(setup: dict | None = None) -> dict:
     cp = np.concatenate([tab["Cp"][::-1], tab["Cp"][1:]])
     return dict(force=RHO0 * V**2 * B, cp_stag=1.0, xb=xb, cp=cp,
                 half_rate=0.5 * RHO0 * V * B * s["width"], b_over_dx=s["resolution"],
-                curves={"Cp(x/b)": dict(x=xb, y=cp)})
+                curves={"Cp(x/b)": dict(x=xb, y=cp), LAYER_PANEL: dict(x=xb, y=cp)})
 
 
 def measure(result, setup: dict) -> dict:
     dx, h, X = setup["dx"], setup["h"], setup["X"]
     q = 0.5 * RHO0 * V**2
-    t0 = setup["tstop"] - setup["t_avg"]
-    frames = [(fr["x"], fr["P"]) for fr in mt.animation_frames(result, t0, ("P",))]
-    if not frames:
+    t0 = setup["tstop"] - setup["t_avg"]   # the time-history window, 10 b/V
+    t_frames = setup["anim_start"] - 0.5 * setup["anim_dt"]   # the n frames of the schedule
+    frames = [(fr["x"], fr["P"], fr["CONT"])
+              for fr in mt.animation_frames(result, t_frames, ("P", "CONT"))]
+    if not frames:   # no frame: the final state's pressure, no wall force (the rows fail)
         f = mt.active_fields(result.state)
-        frames = [(f["x"], f["p"])]
+        frames = [(f["x"], f["p"], np.full_like(f["x"], np.nan))]
     edges = np.arange(-X, X + dx / 2, dx)
-    xc, pm = mt.binned_frame_mean(((x3[x3[:, 2] < dx, 0], p[x3[:, 2] < dx])   # first layer
-                                   for x3, p in frames), edges)
-    stag = []
-    for x3, p in frames:   # each frame weighs the same
+    k_max = int(np.floor((X - 2 * h) / dx))
+    xc = dx * np.arange(-k_max, k_max + 1)   # probe centres, x = 0 among them
+    pw = plate_pressure(frames, xc, 2 * h, setup["width"])
+    _, pm = mt.binned_frame_mean(((x3[x3[:, 2] < dx, 0], p[x3[:, 2] < dx])   # first layer
+                                  for x3, p, _ in frames), edges)
+    stag_layer = []
+    for x3, p, _ in frames:   # each frame weighs the same
         near = (np.abs(x3[:, 0]) < 2 * h) & (x3[:, 2] < 2 * h)
         if near.any():
-            stag.append(float(np.mean(p[near])))
-    ok = np.isfinite(pm)
-    out: dict = dict(curves={"Cp(x/b)": dict(x=xc[ok] / B, y=pm[ok] / q, xlabel="x / b",
-                                             ylabel="Cp")}, n_frames=len(frames))
-    out["xb"], out["cp"] = xc[ok] / B, pm[ok] / q
-    out["force_p"] = float(np.sum(pm[ok]) * dx)
-    inner = ok & (np.abs(xc) <= 5.0 * B)   # the exact Cp is below 1e-4 beyond 5 b
+            stag_layer.append(float(np.mean(p[near])))
+    ok = np.isfinite(pw)
+    ok1 = np.isfinite(pm)
+    xl = 0.5 * (edges[1:] + edges[:-1])
+    out: dict = dict(curves={"Cp(x/b)": dict(x=xc[ok] / B, y=pw[ok] / q, xlabel="x / b",
+                                             ylabel="Cp"),
+                             LAYER_PANEL: dict(x=xl[ok1] / B, y=pm[ok1] / q, xlabel="x / b",
+                                               ylabel="Cp of the first particle layer")},
+                     n_frames=len(frames))
+    out["xb"], out["cp"] = xc[ok] / B, pw[ok] / q
+    out["xb_layer"], out["cp_layer"] = xl[ok1] / B, pm[ok1] / q
+    out["force_p"] = float(np.sum(pm[ok1]) * dx)
+    inner = ok1 & (np.abs(xl) <= 5.0 * B)   # the exact Cp is below 1e-4 beyond 5 b
     out["force_p_inner"] = float(np.sum(pm[inner]) * dx)
-    out["cp_stag"] = float(np.mean(stag) / q) if stag else np.nan
+    out["cp_stag"] = float(pw[k_max] / q)   # the probe at x = 0
+    out["cp_stag_layer"] = float(np.mean(stag_layer) / q) if stag_layer else np.nan
     th = result.th
     t = mt.th_time(th)
     fz = th.get(f"SPHBCS/{setup['plate']}/FZ") if th and "plate" in setup else None
@@ -166,6 +198,22 @@ def measure(result, setup: dict) -> dict:
     out["rates"] = {k: mt.slope(t, flows[int(i)], t0, setup["tstop"])
                     for k, i in setup["outlets"].items() if int(i) in flows}
     return out
+
+
+def plate_pressure(frames, centres: np.ndarray, radius: float, width: float) -> np.ndarray:
+    """Pressure on the plate [Pa] read by probes of half-width ``radius`` at x = ``centres``,
+    mean over the frames: the plate's normal force on the particles with
+    |x - centre| < radius (``CONT`` z, ``/ANIM/VECT/CONT``) over the probe's area
+    ``2 radius width``.  NaN when a frame has no ``CONT``."""
+    total = np.zeros(centres.size)
+    for x3, _, cont in frames:
+        order = np.argsort(x3[:, 0], kind="stable")
+        xs = x3[order, 0]
+        csum = np.concatenate([[0.0], np.cumsum(cont[order, 2])])
+        lo = np.searchsorted(xs, centres - radius, side="right")
+        hi = np.searchsorted(xs, centres + radius, side="left")
+        total += csum[hi] - csum[lo]
+    return total / (len(frames) * 2.0 * radius * width)
 
 
 def interval_mean(t: np.ndarray, values: np.ndarray, t0: float, t1: float) -> float:
@@ -184,30 +232,45 @@ def interval_mean(t: np.ndarray, values: np.ndarray, t0: float, t1: float) -> fl
 def compare(measured: dict, ref: dict) -> list[mt.Row]:
     n = measured.get("n_frames", 1)
     avg = f"mean of {n} frames over the last 10 b/V" if n > 1 else "final state"
+    wall = "plate pressure (CONT), "
     rows = [mt.rel_row("force per unit width [N/m]", ref["force"], measured["force"],
                        TOLERANCE["force"], "plate reaction (SPHBCS FZ), mean over the last "
                        "10 b/V"),
             mt.rel_row("stagnation Cp", 1.0, measured["cp_stag"], TOLERANCE["stagnation Cp"],
-                       avg)]
+                       wall + "|x| < 2 h, " + avg)]
     for key, label, note in (
+            ("cp_stag_layer", "stagnation Cp of the particles within 2 h",
+             "reported only: the noisy near-wall particle pressure, " + avg),
             ("force_p", "force per unit width from the first-layer pressure [N/m]",
              "reported only: the noisy first-layer pressure, " + avg),
             ("force_p_inner", "the same, |x/b| <= 5 [N/m]",
              "reported only: the plate ends near the outlets left out")):
         if key in measured:
-            row = mt.rel_row(label, ref["force"], measured[key], np.nan)
+            r = ref["force"] if key.startswith("force") else 1.0
+            row = mt.rel_row(label, r, measured[key], np.nan)
             row.passed, row.note = True, note
             rows.append(row)
-    keep = np.abs(measured["xb"]) <= 3.0
-    err = float(np.max(np.abs(measured["cp"][keep] - np.interp(measured["xb"][keep], ref["xb"],
-                                                               ref["cp"])))) if keep.any() \
-        else np.nan
+    err = cp_error(measured["xb"], measured["cp"], ref)
+    label = "max |Cp error|, |x/b| <= 3"
     if ref["b_over_dx"] >= 30:
-        rows.append(mt.norm_row("max |Cp error|, |x/b| <= 3", err, TOLERANCE["Cp"]))
+        rows.append(mt.norm_row(label, err, TOLERANCE["Cp"]))
+        rows[-1].note = wall + avg
     else:
-        rows.append(mt.Row("max |Cp error|, |x/b| <= 3", 0.0, err, err, np.nan, True, "norm",
-                           "reported only (tolerance stated for b/dx >= 30)"))
+        rows.append(mt.Row(label, 0.0, err, err, np.nan, True, "norm",
+                           "reported only (tolerance stated for b/dx >= 30); " + wall + avg))
+    if "cp_layer" in measured:
+        err1 = cp_error(measured["xb_layer"], measured["cp_layer"], ref)
+        rows.append(mt.Row("the same, first-layer particle pressure", 0.0, err1, err1, np.nan,
+                           True, "norm", "reported only: the noisy first-layer pressure"))
     for k, rate in measured["rates"].items():
         rows.append(mt.rel_row(f"flux {k} outlet", ref["half_rate"], rate,
                                TOLERANCE["flux split"]))
     return rows
+
+
+def cp_error(xb: np.ndarray, cp: np.ndarray, ref: dict) -> float:
+    """max |Cp - Cp_exact| over the bins with |x/b| <= 3 (NaN without any)."""
+    keep = np.abs(xb) <= 3.0
+    if not keep.any():
+        return float("nan")
+    return float(np.max(np.abs(cp[keep] - np.interp(xb[keep], ref["xb"], ref["cp"]))))
