@@ -46,25 +46,17 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
     "OB-8-OUT-c-10": {
-        "force per unit width [N/m]": "+12.5 % on an Intel Xeon, +28.9 % on an AMD Zen 3 "
-                                      "with the same code: the plate reaction over the "
+        "force per unit width [N/m]": "+12.5 % on an Intel Xeon, +28.9 % on AMD Zen 3 and "
+                                      "Zen 2 with the same code: the plate reaction over the "
                                       "last 10 b/V at b/dx = 10; before the OUT-c outlets "
                                       "the sheet slows and splashes, water piles up on the "
                                       "plate (validation/FINDINGS.md, OB-8); issue 7",
-        "stagnation Cp": "1.051 (0.940 before the re-sort test per neighbourhood, which "
-                         "changes only the rounding; tolerance 0.95-1.05): at the limit "
-                         "at b/dx = 10 (issue 7)",
         "flux right outlet": "+2.8 % of Q/2 over the last 10 b/V (-3.4 % before the "
                              "re-sort test per neighbourhood, which changes only the "
                              "rounding): the splash before the outlets is not averaged out "
                              "in 10 b/V at b/dx = 10 (issue 7)",
         "flux left outlet": "+2.35 % of Q/2 over the last 10 b/V (+1.7 % before the "
                             "re-sort change; see the right outlet; issue 7)"},
-    "OB-8-OUT-p-10": {
-        "stagnation Cp": "1.018 on an Intel Xeon, 0.940 on an AMD Zen 3 with the same code: "
-                         "the first-layer pressure at b/dx = 10 moves by 8 % with the "
-                         "rounding of the host's SIMD sums (tolerance 5 %); the plate "
-                         "reaction and the outlet fluxes still have to pass (issue 7)"},
     "C-3-base-200": {"rho*L plateau": "-3.9 %: start-up heating at the contact, no "
                                       "artificial conductivity (issue 3)"},
 }
