@@ -554,6 +554,7 @@ class Contact7:
         nsec = self.sec_nodes.shape[0]
         self.removed = np.zeros(nsec, np.uint8)
         self.reaction = np.zeros(3)
+        self._applied = None   # (rows, live) of the last compute_forces that applied forces
         self.energy = 0.0
         self.n_contacts = 0
         self.dt_kinematic = np.inf
@@ -741,7 +742,7 @@ class Contact7:
     def add_contact_forces(self, cont: np.ndarray) -> None:
         """``cont[row] +=`` the contact force of this cycle on each secondary particle
         [M L T^-2] (``/ANIM/VECT/CONT``); nothing when the interface was not active."""
-        if getattr(self, "_applied", None) is not None:
+        if self._applied is not None:
             rows, live = self._applied
             _add_forces(rows, live, self._Fsec, cont)
 

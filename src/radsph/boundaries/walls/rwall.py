@@ -24,6 +24,8 @@ class RigidWall:
     point: np.ndarray
     main_node: int  # internal node index, -1 for a fixed wall
     reaction: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    # (rows, impulse) of the particles the last ``apply`` stopped, None when none
+    _hit: tuple | None = field(default=None, repr=False)
 
     @classmethod
     def from_model(cls, model: Model, wall: RWallPlane) -> RigidWall:
@@ -87,9 +89,8 @@ class RigidWall:
     def add_contact_forces(self, cont: np.ndarray, dt12: float) -> None:
         """``cont[row] -= impulse / DT12``: the wall's force on each particle it stopped
         in the last ``apply`` [M L T^-2] (``/ANIM/VECT/CONT``)."""
-        hit = getattr(self, "_hit", None)
-        if hit is not None and dt12 > 0:
-            r, impulse = hit
+        if self._hit is not None and dt12 > 0:
+            r, impulse = self._hit
             cont[r] -= impulse / dt12
 
 

@@ -65,6 +65,19 @@ def grid(xs, ys, zs) -> np.ndarray:
     return np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
 
 
+def injection_frame_schedule(period: float, t_window: float,
+                             frames_per_window: int) -> tuple[float, int]:
+    """``(anim_dt, n)``: n animation frames every ``anim_dt`` [s] over about ``t_window``
+    that see each phase ``k / n`` of an inlet's injection (one layer every ``period``
+    = dx / U) once, so that their mean cancels the sound each injected layer radiates.
+    The interval is ``period (m + 1/n)``, ``m`` the whole periods that
+    ``frames_per_window`` frames per window would take (at least 1), ``n`` the count that
+    makes n intervals about ``t_window`` long (validation/FINDINGS.md, OB-5, session 17)."""
+    m = max(1, int(t_window / (frames_per_window * period) + 1e-9))
+    n = max(2, int(round((t_window / period - 1.0) / m)))
+    return period * (m + 1.0 / n), n
+
+
 def estimate_dt(h: float, c: float, qa_qb: tuple[float, float], nu: float = 0.0,
                 dtfac: float = 0.9) -> float:
     """SPH time step of radioss_sph_inout.md 2.12 with mu_max = 0."""

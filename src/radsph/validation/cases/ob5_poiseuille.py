@@ -135,6 +135,7 @@ from radsph.validation.cases._common import (
     CaseBuilder,
     estimate_dt,
     h_of,
+    injection_frame_schedule,
 )
 from radsph.validation.references import water_eos
 
@@ -169,14 +170,9 @@ def frame_schedule(dx: float, t_flow: float) -> tuple[float, int]:
     averaged, over about ``t_flow``.  The inlet injects one layer every ``T = dx / U`` and
     the pressure carries the sound that this radiates, of wavelength (c0 + U) dx / U,
     16 dx here.  Frames at a whole multiple of ``T`` see it at one phase, standing still
-    (session 17, module docstring), so the interval is ``T (m + 1/n)``: the n frames then
-    sample every phase ``k / n`` of the injection once, and their mean cancels it.
-    ``m`` is the whole number of periods that 40 frames per ``t_flow`` would take, ``n``
-    the count that makes ``n`` intervals about ``t_flow`` long."""
-    period = dx / U
-    m = max(1, int(t_flow / (FRAMES_PER_FLOW_THROUGH * period)))
-    n = max(2, int(round((t_flow / period - 1.0) / m)))
-    return period * (m + 1.0 / n), n
+    (session 17, module docstring); ``injection_frame_schedule`` spreads them over every
+    phase, about 40 per ``t_flow``."""
+    return injection_frame_schedule(dx / U, t_flow, FRAMES_PER_FLOW_THROUGH)
 
 
 def entrance_length() -> float:

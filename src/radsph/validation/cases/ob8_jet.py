@@ -28,9 +28,10 @@ The plate pressure and the stagnation Cp are means over the animation frames of 
 (``FRAMES_PER_WINDOW``; a single state carries the acoustic noise of the impact).  Session
 18: the plate pressure is the force the plate takes per unit area, as a pressure tap reads
 it: the plate's share of ``/ANIM/VECT/CONT`` (the normal part of the ghost forces on each
-particle) summed over the particles of each x-bin of width dx, over dx times the slab's
-width; the stagnation Cp is that pressure over the strip |x| < 2 h (the README's probe of
-radius 2 h).  In each frame its integral is the plate's reaction of that cycle.  The
+particle) summed over the particles of a probe |x' - x| < 2 h (the README's probe of
+radius 2 h for the stagnation pressure), over the probe's area 4 h times the slab's width,
+at x = k dx; the stagnation Cp is the probe at x = 0.  Summed over the particles, that
+force is the plate's reaction of the frame's cycle.  The
 particles' own pressure near the wall, the measure of sessions 4-17, is kept in info
 rows: the first layer (z < dx) in x-bins and the particles within 2 h of the stagnation
 point.  Its integral is 13-14 % above rho V^2 b at b/dx = 10, 20 and 30 while the
@@ -60,6 +61,7 @@ from radsph.validation.cases._common import (
     estimate_dt,
     grid,
     h_of,
+    injection_frame_schedule,
 )
 from radsph.validation.references import jet_plate_table, water_eos
 
@@ -85,14 +87,9 @@ TOLERANCE = {"force": 0.02, "stagnation Cp": 0.05, "Cp": 0.05, "flux split": 0.0
 
 def frame_schedule(dx: float, t_window: float) -> tuple[float, int]:
     """``(anim_dt, n)``: n frames every ``anim_dt`` [s] over about ``t_window``, the last at
-    the end of the run.  The inlet injects a layer every ``T = dx / V``; the interval is
-    ``T (m + 1/n)`` so that the n frames see each phase ``k / n`` of the injection once
-    (as OB-5's schedule), with ``m`` the whole periods that ``FRAMES_PER_WINDOW`` frames
-    per window would take."""
-    period = dx / V
-    m = max(1, int(t_window / (FRAMES_PER_WINDOW * period) + 1e-9))
-    n = max(2, int(round((t_window / period - 1.0) / m)))
-    return period * (m + 1.0 / n), n
+    the end of the run, each phase of the injection (period ``dx / V``) once
+    (``injection_frame_schedule``, as OB-5's), about ``FRAMES_PER_WINDOW`` of them."""
+    return injection_frame_schedule(dx / V, t_window, FRAMES_PER_WINDOW)
 
 
 def build(resolution: int, variant="OUT-c") -> CaseBuilder:
