@@ -221,6 +221,11 @@ def test_restamp_carries_over_runs_whose_deck_is_unchanged(tmp_path, monkeypatch
     saved.write_text(json.dumps(data))
     assert restamp.restamp(tmp_path, write=False) == (1, 0, [])
     assert json.loads(saved.read_text())["digests"]["solver"] == "an older solver"
+    # a run the change does move is excepted by its file name and left as it was
+    assert restamp.main(["--except", "C-3_*", str(tmp_path)]) == 0
+    assert json.loads(saved.read_text())["digests"]["solver"] == "an older solver"
+    assert restamp.restamp(tmp_path, exclude=("C-3_base_2*",)) == (
+        0, 0, ["C-3_base_200.json: excepted (--except)"])
     assert restamp.restamp(tmp_path) == (1, 0, [])
     assert restamp.restamp(tmp_path) == (0, 1, [])
     runner.validate(["C-3"], reuse=True, **quiet)

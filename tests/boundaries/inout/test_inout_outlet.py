@@ -31,11 +31,11 @@ def _outlet(Dist=0.15, fct_IDP=0, FscaleP=0.0, Ityp=2, lc=0.0):
                        fct_IDP=fct_IDP, FscaleP=FscaleP, lc=lc)
 
 
-def _inlet_model(extra, n_reserve, x):
+def _inlet_model(extra, n_reserve, x, h=0.06):
     xyz, segs = grid_surface(1, 1, DX, z=-0.2)
     specs = [inlet_spec(1, segs, Dist=0.05, rho=1000.0, vn_fct=1)] + extra
     model = make_model(specs, xyz, [function(1, [0.0, 1.0], [1.0, 1.0])], tstop=1.0)
-    state = make_state(x, n_reserve, mp=1.0, rho_ref=1000.0, h=0.06)
+    state = make_state(x, n_reserve, mp=1.0, rho_ref=1000.0, h=h)
     nodes = make_nodes(xyz)
     return model, state, nodes
 
@@ -89,30 +89,93 @@ def test_accounting_identity_through_injections_and_switch_offs():
     assert acc.m_exited > 8.0
 
 
-def test_outlet_pressure_from_function_and_from_the_nearest_interior_particle():
+def _zone_pressure(fct_IDP, FscaleP, p_of_row, rule=None, rho=1001.0, h=0.13):
+    """Zone rows, their nearest non-outgoing rows and their pressures after
+    ``after_material`` on the 3 x 3 x 4 lattice (h = 1.3 DX) with pressures ``p_of_row``."""
     x = _lattice(4)
-    for fct, expect in ((3, 2.0e4), (0, None)):
-        model, state, nodes = _inlet_model([_outlet(fct_IDP=fct, FscaleP=2.0)], 0, x)
-        model.functions[3] = function(3, [0.0, 1.0], [1.0e4, 1.0e4])
-        inout = InOutSet(model, state, nodes)
-        brute_neighbours(state)
-        state.sig[:, :3] = -np.linspace(1e3, 2e3, 36)[:, None]    # p = 1e3 .. 2e3
-        state.sig[:, 3] = 7.0
-        state.rho[:] = 1001.0
-        inout.begin_cycle(state, nodes, 0.0, 0.0)
-        inout.after_neighbours(state, nodes, 0.1, 0.0)
-        inout.after_material(state, 0.5, 1e-4)
-        zone = np.flatnonzero(state.zone == 2)
-        p = -state.sig[zone, :3].mean(axis=1)
-        if expect is not None:
-            assert np.allclose(p, expect)
-        else:
-            near = inout.nearest[zone]
-            assert np.all(near >= 0) and np.all(state.zone[near] == 0)
-            assert np.allclose(p, np.linspace(1e3, 2e3, 36)[near])
-            assert np.all(state.x[near, 2] == pytest.approx(0.25))
-        assert np.all(state.sig[zone, 3] == 7.0)           # deviatoric part untouched
-        assert np.allclose(state.sig[zone, 0], state.sig[zone, 1])
+    model, state, nodes = _inlet_model([_outlet(fct_IDP=fct_IDP, FscaleP=FscaleP)], 0, x, h=h)
+    model.functions[3] = function(3, [0.0, 1.0], [1.0e4, 1.0e4])
+    inout = InOutSet(model, state, nodes)
+    if rule is not None:
+        inout.conditions[1].continuity_pressure = rule
+    brute_neighbours(state)
+    state.sig[:, :3] = -np.asarray(p_of_row, float)[:, None]
+    state.sig[:, 3] = 7.0
+    state.rho[:] = rho
+    inout.begin_cycle(state, nodes, 0.0, 0.0)
+    inout.after_neighbours(state, nodes, 0.1, 0.0)
+    inout.after_material(state, 0.5, 1e-4)
+    zone = np.flatnonzero(state.zone == 2)
+    assert np.all(state.sig[zone, 3] == 7.0)           # deviatoric part untouched
+    assert np.allclose(state.sig[zone, 0], state.sig[zone, 1])
+    return state, zone, inout.nearest[zone], -state.sig[zone, :3].mean(axis=1)
+
+
+def _shepard_mean(state, p, values):
+    """sum_j V_j W_pj values_j / sum_j V_j W_pj over p and the rows below the outlet
+    plane within h_p + h_j, W the cubic spline of H = (h_p + h_j)/2 (written out here)."""
+    below = np.flatnonzero((state.x[:, 2] < 0.3) & (state.active == 1))
+    r = np.linalg.norm(state.x[below] - state.x[p], axis=1)
+    H = 0.5 * (state.h[p] + state.h[below])
+    q = r / H
+    w = np.where(q <= 1, 1 - 1.5 * q**2 + 0.75 * q**3, np.where(q <= 2, 0.25 * (2 - q)**3, 0))
+    w = w / (np.pi * H**3) * state.mass[below] / state.rho[below]
+    return float(np.sum(w * values[below]) / np.sum(w))
+
+
+P_LINEAR = np.linspace(1e3, 2e3, 36)    # pressure rising with the row index (and z)
+
+
+def test_outlet_pressure_from_its_function():
+    _, zone, _, p = _zone_pressure(3, 2.0, P_LINEAR)
+    assert zone.size == 9 and np.allclose(p, 2.0e4)
+
+
+def test_continuity_outlet_pressure_of_the_nearest_interior_particle_radioss_rule():
+    state, zone, near, p = _zone_pressure(0, 2.0, P_LINEAR, rule="nearest")
+    assert np.all(near >= 0) and np.all(state.zone[near] == 0)
+    assert np.all(state.x[near, 2] == pytest.approx(0.25))     # the layer under the plane
+    assert np.allclose(p, P_LINEAR[near])
+
+
+def test_continuity_outlet_pressure_is_the_shepard_mean_around_the_nearest_particle():
+    state, zone, near, p = _zone_pressure(0, 2.0, P_LINEAR)
+    assert np.all(near >= 0) and np.all(state.zone[near] == 0)
+    expect = [_shepard_mean(state, k, P_LINEAR) for k in near]
+    assert np.allclose(p, expect, rtol=1e-12)
+    # it differs from the copy of the nearest particle's pressure (by 3-7 %: the
+    # mean leans to the lower layers of this one-sided neighbourhood)
+    assert np.max(np.abs(p - P_LINEAR[near])) > 1.0
+    # a uniform pressure is kept exactly, whatever the volumes
+    _, _, _, p_uniform = _zone_pressure(0, 2.0, np.full(36, 1.5e3), rho=1234.5)
+    assert np.allclose(p_uniform, 1.5e3, rtol=1e-13)
+
+
+def test_continuity_outlet_passes_on_a_fraction_of_one_particles_pressure_excess():
+    """The feedback of the continuity outlet: a pressure excess dp of the nearest interior
+    particle reaches the zone with the gain V_p W(0) / sum V W (0.32 on this small
+    lattice) instead of 1 (Radioss' copy), so it cannot hold itself up against the
+    interior."""
+    base = np.full(36, 1.0e3)
+    state, zone, near, p0 = _zone_pressure(0, 2.0, base)
+    k = int(near[0])
+    bumped = base.copy()
+    bumped[k] += 1.0e3
+    gain = {}
+    for rule in ("neighbourhood", "nearest"):
+        _, _, near1, p1 = _zone_pressure(0, 2.0, bumped, rule=rule)
+        assert np.array_equal(near1, near)
+        gain[rule] = (p1[near == k] - 1.0e3) / 1.0e3
+    assert np.allclose(gain["nearest"], 1.0)
+    assert np.all(gain["neighbourhood"] > 0.05) and np.all(gain["neighbourhood"] < 0.4)
+    one = np.zeros(36)
+    one[k] = 1.0
+    assert gain["neighbourhood"] == pytest.approx(_shepard_mean(state, k, one), rel=1e-12)
+
+
+def test_continuity_outlet_pressure_rule_is_checked():
+    with pytest.raises(ValueError, match="neighbourhood' or 'nearest"):
+        _zone_pressure(0, 2.0, P_LINEAR, rule="mean")
 
 
 def test_outlet_density_and_strain_rate_copied_from_the_nearest_interior_particle():

@@ -236,7 +236,7 @@ class InOutSet:
     def after_material(self, state, t: float, dt1: float) -> None:
         """Outlet pressure (Ityp 2) and NRF law (Ityp 3) on the spherical stress (3.8)."""
         for c in self.outflows:
-            self.external_work += c.after_material(state, self.nearest, t, dt1)
+            self.external_work += c.after_material(state, self.nearest, t, dt1, self.nonout)
 
     def impose_velocity(self, state, t: float, dt2: float, dt12: float) -> None:
         """Inlet normal velocity and outlet/NRF extrapolation through ``state.a`` (3.9)."""

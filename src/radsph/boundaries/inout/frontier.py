@@ -51,7 +51,7 @@ class FrontierCondition(OutletCondition):
         """Cutoff frequency with the reference sound speed sqrt(C1/rho_ref)."""
         return cutoff_frequency(self.c0, self.lc)
 
-    def new_pressure(self, state, rows, near, t: float, dt1: float) -> np.ndarray:
+    def new_pressure(self, state, rows, near, t: float, dt1: float, nonout=None) -> np.ndarray:
         p_inf = self.pressure(t)
         vn = np.sum(state.v[rows] * state.zone_normal[rows], axis=1)
         vn_old = state.veln_old[rows, 0]

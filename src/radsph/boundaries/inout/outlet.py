@@ -15,8 +15,15 @@ After the neighbour search:
 
 After the density: ``grad_v`` and ``div v`` copied from ``p``, ``rho = rho_old (1 - div v DT1)``.
 
-After the material law: ``P = max(FscaleP f_P(t), Pmin)``, or with ``fct_IDP = 0`` the
-pressure ``-tr(sig_p)/3`` of ``p`` (no clip; without ``p`` the particle keeps its own).
+After the material law: ``P = max(FscaleP f_P(t), Pmin)``, or with ``fct_IDP = 0`` (the
+continuity outlet) the Shepard mean of the pressure around ``p``,
+``sum_j V_j W_pj p_j / sum_j V_j W_pj`` over ``p`` and its non-outgoing real neighbours
+(no clip; without ``p`` the particle keeps its own).  Radioss copies ``p``'s own pressure;
+``OutletCondition.continuity_pressure = "nearest"`` does so too.  The copy is a positive
+feedback: ``p`` sees its own pressure on its downstream side and the interior's on its
+upstream side, so a pressure excess at ``p`` decelerates it, compresses it and grows (a
+jet's sheet into such an outlet piles up and splashes, validation OB-8;
+docs/differences_from_radioss.md).  In the mean, ``p`` weighs ``V_p W(0) / sum V W``.
 Only the spherical part of the stress is replaced, ``sig_kk += P_current - P``, and
 ``(P - P_current)(m/rho - m/rho_old)`` is external work.
 
@@ -98,6 +105,48 @@ def impose_pressure(state, rows: np.ndarray, p_new: np.ndarray) -> float:
     m = state.mass[rows]
     dvol = m / state.rho[rows] - m / state.rho_old[rows]
     return float(np.sum((p_new - p_cur) * dvol))
+
+
+@njit(cache=True)
+def _neighbourhood_pressure_at(p, x, mass, rho, h, sig, nonout, nbr_start, nbr_end, nbr, n):
+    """Shepard mean of the pressure [Pa] around row p: ``sum_j V_j W_pj p_j / sum_j V_j W_pj``
+    over p (through ``W(0)``) and its non-outgoing real neighbours, ``V = m / rho``,
+    ``p = -tr(sig)/3``; the same stencil as the velocity gradient of ``_gradient_at``."""
+    w = mass[p] / rho[p] / (math.pi * h[p] ** 3)
+    wsum = w
+    psum = w * (-(sig[p, 0] + sig[p, 1] + sig[p, 2]) / 3.0)
+    for jj in range(nbr_start[p], nbr_end[p]):
+        j = nbr[jj]
+        if j >= n or j == p or nonout[j] == 0:
+            continue
+        dx0, dx1, dx2 = x[p, 0] - x[j, 0], x[p, 1] - x[j, 1], x[p, 2] - x[j, 2]
+        r = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
+        w = mass[j] / rho[j] * kernel_w(r, 0.5 * (h[p] + h[j]))
+        wsum += w
+        psum += w * (-(sig[j, 0] + sig[j, 1] + sig[j, 2]) / 3.0)
+    return psum / wsum
+
+
+@njit(parallel=True, cache=True)
+def _neighbourhood_pressures(rows, x, mass, rho, h, sig, nonout, start, end, nbr, n):
+    out = np.empty(rows.shape[0])
+    for u in prange(rows.shape[0]):   # one gather per row: any thread count, same result
+        out[u] = _neighbourhood_pressure_at(rows[u], x, mass, rho, h, sig, nonout, start, end,
+                                            nbr, n)
+    return out
+
+
+def neighbourhood_pressures(state, near: np.ndarray, nonout: np.ndarray) -> np.ndarray:
+    """Pressure [Pa] of the continuity outlet for zone rows whose nearest non-outgoing
+    particles are ``near`` (all >= 0): ``_neighbourhood_pressure_at`` of each distinct
+    particle once."""
+    nl = state.neighbours
+    uniq, which = _distinct(np.asarray(near, np.int64), state.x.shape[0])
+    p_of = _neighbourhood_pressures(uniq, state.x, state.mass, state.rho, state.h, state.sig,
+                                    nonout, np.asarray(nl.nbr_start, np.int64),
+                                    np.asarray(nl.nbr_end, np.int64), np.asarray(nl.nbr),
+                                    state.n)
+    return p_of[which]
 
 
 NGRAD = 18   # per nearest particle: u_p (3), limiter lo (3) and hi (3), grad u_p (9)
@@ -295,19 +344,35 @@ class OutletCondition(Condition):
                                 state.divv, state.rho, state.rho_old, float(dt1))
 
     # ------------------------------------------------------------------ after material
-    def new_pressure(self, state, rows, near, t: float, dt1: float) -> np.ndarray:
+    # fct_IDP = 0: "neighbourhood" (the Shepard mean around the nearest non-outgoing
+    # particle, radsph) or "nearest" (that particle's own pressure, Radioss); module doc
+    continuity_pressure = "neighbourhood"
+
+    def new_pressure(self, state, rows, near, t: float, dt1: float,
+                     nonout: np.ndarray | None = None) -> np.ndarray:
+        """Zone pressure [Pa] of ``rows`` (module doc); ``nonout`` (uint8 per row, 1 for
+        non-outgoing) is needed by the neighbourhood mean."""
         if self.spec.fct_IDP:
             return np.full(rows.size, max(self.pressure(t), self.pmin))
         p_new = pressure_of(state.sig[rows])
         ok = near >= 0
-        p_new[ok] = pressure_of(state.sig[near[ok]])
+        if not ok.any():
+            return p_new
+        if self.continuity_pressure == "nearest":
+            p_new[ok] = pressure_of(state.sig[near[ok]])
+        elif self.continuity_pressure == "neighbourhood":
+            p_new[ok] = neighbourhood_pressures(state, near[ok], nonout)
+        else:
+            raise ValueError("continuity_pressure is 'neighbourhood' or 'nearest', not "
+                             f"{self.continuity_pressure!r}")
         return p_new
 
-    def after_material(self, state, near_of_row: np.ndarray, t: float, dt1: float) -> float:
+    def after_material(self, state, near_of_row: np.ndarray, t: float, dt1: float,
+                       nonout: np.ndarray | None = None) -> float:
         rows = self.zone_rows(state)
         if rows.size == 0:
             return 0.0
-        p_new = self.new_pressure(state, rows, near_of_row[rows], t, dt1)
+        p_new = self.new_pressure(state, rows, near_of_row[rows], t, dt1, nonout)
         work = impose_pressure(state, rows, p_new)
         self.external_work += work
         return work
