@@ -46,17 +46,9 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
     "OB-8-OUT-c-10": {
-        "force per unit width [N/m]": "+12.5 % on an Intel Xeon, +28.9 % on AMD Zen 3 and "
-                                      "Zen 2 with the same code: the plate reaction over the "
-                                      "last 10 b/V at b/dx = 10; before the OUT-c outlets "
-                                      "the sheet slows and splashes, water piles up on the "
-                                      "plate (validation/FINDINGS.md, OB-8); issue 7",
-        "flux right outlet": "+2.8 % of Q/2 over the last 10 b/V (-3.4 % before the "
-                             "re-sort test per neighbourhood, which changes only the "
-                             "rounding): the splash before the outlets is not averaged out "
-                             "in 10 b/V at b/dx = 10 (issue 7)",
-        "flux left outlet": "+2.35 % of Q/2 over the last 10 b/V (+1.7 % before the "
-                            "re-sort change; see the right outlet; issue 7)"},
+        "stagnation Cp": "0.949 at b/dx = 10 (0.969 with OUT-p), 0.987 at 20 and 0.996 at "
+                         "30: the coarsest resolution, whose probe |x| < 2 h spans 0.45 b "
+                         "(validation/FINDINGS.md, OB-8); issue 7"},
     "C-3-base-200": {"rho*L plateau": "-3.9 %: start-up heating at the contact, no "
                                       "artificial conductivity (issue 3)"},
 }

@@ -236,3 +236,17 @@ def test_ghost_of_an_interior_particle_keeps_a_zone_particle_alive():
     assert inout.nearest[1] == -1                 # a ghost cannot be the nearest particle
     assert state.neighbours.nbr.tolist() == [n + 1, n + 0, n + 1]
     assert state.neighbours.nbr_start.tolist() == [0, 1, 2, 3]
+
+
+def test_starter_listing_says_how_the_outlet_sets_its_pressure():
+    for fct, rule, expect in ((0, None, "Shepard mean around the closest interior particle"),
+                              (0, "nearest", "the closest interior particle's (Radioss rule)"),
+                              (3, None, "FscaleP f_P(t), function 3")):
+        model, state, nodes = _inlet_model([_outlet(fct_IDP=fct, FscaleP=2.0)], 0,
+                                           _lattice(4))
+        model.functions[3] = function(3, [0.0, 1.0], [1.0e4, 1.0e4])
+        inout = InOutSet(model, state, nodes)
+        if rule:
+            inout.conditions[1].continuity_pressure = rule
+        lines = [s for s in inout.listing_lines() if "zone pressure" in s]
+        assert len(lines) == 1 and expect in lines[0], lines

@@ -288,6 +288,8 @@ class InOutSet:
                             "   Dist from the fastest particle every cycle"))
             if c.Ityp == 1:
                 lines.append(f"    particle mass {c.mp:.6g}   h of new particles {c.h_new:.6g}")
+            if c.Ityp == 2:
+                lines.append("    zone pressure: " + c.pressure_rule())
             if c.Ityp in (2, 3, 4) and c.spec.Fcut > 0.0:
                 lines.append(f"    flow filter: 4-pole Butterworth, Fcut {c.spec.Fcut:.6g}")
             if c.Ityp == 3:

@@ -348,6 +348,15 @@ class OutletCondition(Condition):
     # particle, radsph) or "nearest" (that particle's own pressure, Radioss); module doc
     continuity_pressure = "neighbourhood"
 
+    def pressure_rule(self) -> str:
+        """The zone pressure in words, for the starter listing."""
+        if self.spec.fct_IDP:
+            return f"FscaleP f_P(t), function {self.spec.fct_IDP}, not below Pmin {self.pmin:.6g}"
+        if self.continuity_pressure == "nearest":
+            return "continuity (fct_IDP = 0), the closest interior particle's (Radioss rule)"
+        return ("continuity (fct_IDP = 0), Shepard mean around the closest interior particle"
+                " (docs/differences_from_radioss.md)")
+
     def new_pressure(self, state, rows, near, t: float, dt1: float,
                      nonout: np.ndarray | None = None) -> np.ndarray:
         """Zone pressure [Pa] of ``rows`` (module doc); ``nonout`` (uint8 per row, 1 for

@@ -15,7 +15,11 @@ splashes upwards (w up to +30 m/s, particles at Pmin; whole-plate force +37 %, r
 q = 200 kPa) is copied from one particle into the whole zone, whose density then drifts by
 +-2 %.  With OUT-p the sheet runs at 19.3 m/s up to the outlets, 0.5 b thick: stagnation Cp
 0.993, fluxes within 1.2 %, force +11.5 % (from the stagnation region; without the Pmin
-cut-off +17.7 %), and the run takes 3,675 cycles instead of 4,889.
+cut-off +17.7 %), and the run takes 3,675 cycles instead of 4,889.  Those OUT-c figures
+are Radioss' rule, the zone copying one particle's pressure.  Since session 19 the zone
+takes the Shepard mean of the pressure around that particle
+(docs/differences_from_radioss.md), which removes the feedback: at b/dx = 10 the
+pressures before the outlets stay within +-0.3 q, and the plate's reaction is +0.15 %.
 
 Reference (exact, ``data/analytic/jet_normal_plate_pressure.csv``): Cp(x/b) = 1 - s^2 along the
 plate, stagnation Cp = 1, force per unit width F = rho V^2 b, flux split Q/2 per side.
