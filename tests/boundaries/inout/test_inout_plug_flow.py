@@ -41,7 +41,11 @@ def test_plug_flow_fluxes_agree_and_mass_is_accounted():
     state.v[:40] = [0, 0, 1.0]
     nodes = make_nodes(xyz)
     inout = InOutSet(model, state, nodes)
-    assert len(inout.warnings) == 1 and "/SPH/INOUT/3 of the same part" in inout.warnings[0]
+    reserve = [w for w in inout.warnings if "reserve" in w]
+    assert len(reserve) == 1 and "/SPH/INOUT/3 of the same part" in reserve[0]
+    # a continuity outlet behind an inlet (no SPH pressure here, so no harm done)
+    assert any("no outflow holds its pressure" in w for w in inout.warnings)
+    assert len(inout.warnings) == 2
     dt = 0.01
     m_steady = None
     for k in range(300):

@@ -63,3 +63,27 @@ def test_reversed_outlet_and_overlapping_zones_are_reported():
         got = [w for w in inout.warnings if "Dist =" not in w]
         assert len(got) == len(expect) and all(
             e in w for e, w in zip(expect, got, strict=True)), got
+
+
+def test_a_part_fed_by_an_inlet_needs_an_outflow_that_holds_the_pressure():
+    """OB-1 b's finding (validation/FINDINGS.md): behind an inlet a continuity outlet, or a
+    frontier whose lc is not below half its distance from the inlet, leaves the pressure
+    level free; a pressure outlet or a short lc holds it.  No outflow: nothing to say."""
+    dx = 0.1
+    xyz, segs = grid_surface(2, 2, dx)                 # the inlet at z = 0, normal +z
+    plane = ([0, 0, 1.0], [0, 1, 1.0], [1, 0, 1.0])    # the outflows at z = 1, normal -z
+    cases = (([], False), ([points_spec(2, 2, *plane, fct_IDP=1)], False),
+             ([points_spec(2, 2, *plane)], "continuity outlet (fct_IDP = 0)"),
+             ([points_spec(2, 3, *plane, lc=0.2)], False),
+             ([points_spec(2, 3, *plane, lc=0.6)], "frontier with lc = 0.6"),
+             ([points_spec(2, 2, *plane), points_spec(3, 2, *plane, fct_IDP=1)], False))
+    for outflows, expect in cases:
+        model = make_model([inlet_spec(1, segs, Dist=0.25, rho=1000.0, vn_fct=1)] + outflows,
+                           xyz, [function(1, [0.0, 1.0], [1.0, 1.0])], tstop=0.1)
+        state = make_state(np.zeros((0, 3)), 1000, mp=1000.0 * dx ** 3, h=0.11)
+        got = [w for w in InOutSet(model, state, make_nodes(xyz)).warnings
+               if "holds its pressure" in w]
+        if expect:
+            assert len(got) == 1 and expect in got[0] and "/SPH/INOUT/1" in got[0], got
+        else:
+            assert got == [], (outflows, got)

@@ -13,6 +13,11 @@
   in both zones at the start are counted; the later condition wins.
 * ``Dist`` below twice the smoothing length of the part (keyword comment 7) and NRF with
   ``lc <= 0`` are reported.
+* Pressure level: a part fed by an inlet (which sets the velocity and the density of what
+  it injects) needs an outflow that holds the pressure, an outlet with ``fct_IDP`` or a
+  frontier whose relaxation time ``2 lc / c`` is under the crossing time ``L / c``
+  (``lc < L / 2``, L the distance from the inlet's surface to the frontier's).  Without
+  one the level can grow unless a free surface holds it (validation/FINDINGS.md, OB-1 b).
 """
 
 from __future__ import annotations
@@ -41,6 +46,49 @@ def _zone_masks(inout, state, nodes):
         zone = (plus | (d == 0.0)) if c.Ityp == 1 else minus
         out[c.index] = (rows, zone, int(np.count_nonzero(plus)), int(np.count_nonzero(minus)))
     return out
+
+
+def _centre(c, state, nodes):
+    """Mean of a condition's surface vertices, or None when they cannot be read yet."""
+    if nodes is None and c.surface.mode != 1:
+        return None
+    verts = np.asarray(c.surface.vertices(state, nodes), float).reshape(-1, 3)
+    return verts.mean(axis=0) if verts.size else None
+
+
+def pressure_level_warnings(inout, state, nodes) -> list[str]:
+    """Parts fed by an inlet whose outflows do not hold the pressure level (module doc)."""
+    warnings: list[str] = []
+    for p in sorted({c.part_index for c in inout.conditions if c.Ityp == 1}):
+        inlets = [c for c in inout.conditions if c.Ityp == 1 and c.part_index == p]
+        outs = [c for c in inout.conditions if c.Ityp in (2, 3) and c.part_index == p]
+        if not outs:
+            continue
+        loose = []
+        for c in outs:
+            if c.Ityp == 2:
+                if c.spec.fct_IDP:
+                    break
+                loose.append(f"/SPH/INOUT/{c.inout_id} is a continuity outlet (fct_IDP = 0)")
+                continue
+            ends = [_centre(i, state, nodes) for i in inlets]
+            here = _centre(c, state, nodes)
+            if here is None or any(e is None for e in ends):
+                break                       # cannot tell: no warning
+            span = max(float(np.linalg.norm(here - e)) for e in ends)
+            if c.lc < 0.5 * span:
+                break
+            loose.append(f"/SPH/INOUT/{c.inout_id} is a frontier with lc = {c.lc:.6g}, not "
+                         f"below half its distance {span:.6g} from the inlet")
+        else:
+            ids = ", ".join(f"/SPH/INOUT/{c.inout_id}" for c in inlets)
+            warnings.append(
+                f"part {outs[0].part_id} is fed by {ids} and no outflow holds its pressure: "
+                + "; ".join(loose) + ".  Behind an inlet the pressure level can then grow "
+                "(unless a free surface holds it, as around a jet in air); give an outlet a "
+                "pressure function (fct_IDP) or the frontier a shorter lc "
+                "(docs/modelling_notes.md, 'Which outlet')")
+    return warnings
 
 
 def check(inout, state, nodes, tstop: float) -> list[str]:
@@ -117,4 +165,5 @@ def check(inout, state, nodes, tstop: float) -> list[str]:
             warnings.append(
                 f"/SPH/INOUT/{c.inout_id}: non-reflective frontier with lc = {c.lc:g}: "
                 f"the pressure is set to P_inf at once (give lc > 0)")
+    warnings += pressure_level_warnings(inout, state, nodes)
     return warnings
