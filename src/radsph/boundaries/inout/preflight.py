@@ -56,38 +56,40 @@ def _centre(c, state, nodes):
     return verts.mean(axis=0) if verts.size else None
 
 
+def _distance_from(c, inlets, state, nodes):
+    """Largest distance [L] from the centre of condition ``c``'s surface to an inlet's, or
+    None when a surface cannot be read yet."""
+    here = _centre(c, state, nodes)
+    ends = [_centre(i, state, nodes) for i in inlets]
+    if here is None or any(e is None for e in ends):
+        return None
+    return max(float(np.linalg.norm(here - e)) for e in ends)
+
+
 def pressure_level_warnings(inout, state, nodes) -> list[str]:
     """Parts fed by an inlet whose outflows do not hold the pressure level (module doc)."""
     warnings: list[str] = []
     for p in sorted({c.part_index for c in inout.conditions if c.Ityp == 1}):
         inlets = [c for c in inout.conditions if c.Ityp == 1 and c.part_index == p]
         outs = [c for c in inout.conditions if c.Ityp in (2, 3) and c.part_index == p]
-        if not outs:
+        span = {c.index: _distance_from(c, inlets, state, nodes) for c in outs if c.Ityp == 3}
+        # an outlet with a pressure function, a frontier with lc < L/2, or one whose
+        # distance cannot be told yet (no warning then)
+        if not outs or any(c.spec.fct_IDP if c.Ityp == 2 else
+                           span[c.index] is None or c.lc < 0.5 * span[c.index]
+                           for c in outs):
             continue
-        loose = []
-        for c in outs:
-            if c.Ityp == 2:
-                if c.spec.fct_IDP:
-                    break
-                loose.append(f"/SPH/INOUT/{c.inout_id} is a continuity outlet (fct_IDP = 0)")
-                continue
-            ends = [_centre(i, state, nodes) for i in inlets]
-            here = _centre(c, state, nodes)
-            if here is None or any(e is None for e in ends):
-                break                       # cannot tell: no warning
-            span = max(float(np.linalg.norm(here - e)) for e in ends)
-            if c.lc < 0.5 * span:
-                break
-            loose.append(f"/SPH/INOUT/{c.inout_id} is a frontier with lc = {c.lc:.6g}, not "
-                         f"below half its distance {span:.6g} from the inlet")
-        else:
-            ids = ", ".join(f"/SPH/INOUT/{c.inout_id}" for c in inlets)
-            warnings.append(
-                f"part {outs[0].part_id} is fed by {ids} and no outflow holds its pressure: "
-                + "; ".join(loose) + ".  Behind an inlet the pressure level can then grow "
-                "(unless a free surface holds it, as around a jet in air); give an outlet a "
-                "pressure function (fct_IDP) or the frontier a shorter lc "
-                "(docs/modelling_notes.md, 'Which outlet')")
+        loose = [f"/SPH/INOUT/{c.inout_id} is a continuity outlet (fct_IDP = 0)" if c.Ityp == 2
+                 else f"/SPH/INOUT/{c.inout_id} is a frontier with lc = {c.lc:.6g}, not "
+                      f"below half its distance {span[c.index]:.6g} from the inlet"
+                 for c in outs]
+        ids = ", ".join(f"/SPH/INOUT/{c.inout_id}" for c in inlets)
+        warnings.append(
+            f"part {outs[0].part_id} is fed by {ids} and no outflow holds its pressure: "
+            + "; ".join(loose) + ".  Behind an inlet the pressure level can then grow "
+            "(unless a free surface holds it, as around a jet in air); give an outlet a "
+            "pressure function (fct_IDP) or the frontier a shorter lc "
+            "(docs/modelling_notes.md, 'Which outlet')")
     return warnings
 
 
