@@ -141,8 +141,7 @@ def test_flux_placement_puts_the_particle_where_it_has_run_since_the_flux_reache
     cycle, at most |Vn| DT1; "centroid" (Radioss, the default) puts it on the surface."""
     from radsph.boundaries.inout.inlet import InletCondition
 
-    assert InletCondition.placement == "centroid"
-    monkeypatch.setattr(InletCondition, "placement", "flux")
+    assert InletCondition.placement == "flux"   # branch inlet-flux: the default under study
     inout, state, nodes, areas = _setup(n_reserve=50)
     stack = [state.reserve.stack[0, state.reserve.count[0] - 1 - k] for k in range(6)]
     dt, rho, vn, mp = 1e-3, 1000.0, 2.0, 0.01

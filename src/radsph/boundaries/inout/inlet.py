@@ -69,11 +69,11 @@ class InletCondition(Condition):
     the end of the cycle) or ``"flux"`` (keyword comment 11 taken literally: the particle
     enters the centroid at the time ``t*`` the flux integral reaches ``mp`` and has moved
     ``|Vn| (t - t*) = (M_J - mp) / (rho_in A_J)`` along its velocity by the end of the
-    cycle, at most ``|Vn| DT1``).  Only ``"centroid"`` is used by decks; ``"flux"`` is for
-    studies (validation/FINDINGS.md, OB-8).
+    cycle, at most ``|Vn| DT1``).  Branch inlet-flux: ``"flux"`` is the default under
+    study (validation/FINDINGS.md, OB-8, session 21).
     """
 
-    placement = "centroid"
+    placement = "flux"
 
     def __init__(self, index, spec, part_index, part_id, surface, model, state, tstop: float):
         super().__init__(index, spec, part_index, part_id, surface)
