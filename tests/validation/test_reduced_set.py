@@ -33,10 +33,10 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                             "centres) with h = 1.3 dx: the Radioss scheme keeps a "
                             "near-wall velocity excess; tolerance stated for H/dx = "
                             "40 (issue 7)",
-        "dp/dx": "+14 % (session 17, frames at every phase of the injection; -15 % to "
-                 "+26 % before, between decks that differ by rounding): the Radioss "
-                 "scheme's near-wall velocity excess, and the acoustic standing wave in "
-                 "the window 1.1 H long (issue 7)",
+        "dp/dx": "+51 % with the documented injection time (+14 % with the source's "
+                 "centroid rule; -15 % to +26 % between decks that differ by rounding): "
+                 "the Radioss scheme's near-wall velocity excess, and the acoustic "
+                 "standing wave in the window 1.1 H long (issue 7)",
         "mass rate outlet": "0.2 % to 0.7 % off with rounding-level changes of the solver: "
                             "the outlet rate swings between 1.96 and 2.10 over 0.2 s windows "
                             "while the inlet gives 1.993-1.998, so its mean over the 0.6 s "
@@ -46,10 +46,11 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
                        "speed within 1.6 % (issue 3)"
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
-    "OB-8-OUT-c-10": {
-        "stagnation Cp": "0.949 at b/dx = 10 (0.969 with OUT-p), 0.987 at 20 and 0.996 at "
-                         "30: the coarsest resolution, whose probe |x| < 2 h spans 0.45 b "
-                         "(validation/FINDINGS.md, OB-8); issue 7"},
+    "OB-5-shift-10": {
+        "dp/dx": "+9.9 % with the documented injection time (+1.6 % with the source's "
+                 "centroid rule): one frame's slope scatters by 4,800-6,800 Pa/m in the "
+                 "window 1.1 H long, so the 59-frame mean is uncertain by some 30 % "
+                 "(validation/FINDINGS.md, OB-5); issue 7"},
 }
 # Cases whose run does not complete today (solver stop); the test is an expected failure.
 KNOWN_RUN_FAILURES: dict[str, str] = {}

@@ -58,7 +58,11 @@ def test_injection_count_is_floor_of_the_mass_flux_exactly():
     assert inout.accounting(state).n_active == sum(expected)
 
 
-def test_injected_particle_state():
+def test_injected_particle_state(monkeypatch):
+    # the source's centroid rule puts the new particle on its segment's centroid (the
+    # documented default is tested in test_placement_puts_the_particle_where_...)
+    from radsph.boundaries.inout.inlet import InletCondition
+    monkeypatch.setattr(InletCondition, "placement", "centroid")
     inout, state, nodes, areas = _setup(n_reserve=50, energy=2.0e5)
     top = state.reserve.stack[0, state.reserve.count[0] - 1]
     second = state.reserve.stack[0, state.reserve.count[0] - 2]
@@ -134,14 +138,17 @@ def test_empty_reserve_stops_with_condition_time_and_needed_particles():
     assert inout.n_injected == 0 and state.reserve.count[0] == 3
 
 
-def test_flux_placement_puts_the_particle_where_it_has_run_since_the_flux_reached_mp(
-        monkeypatch):
-    """placement = "flux" (a study option): the particle entered the centroid when the flux
-    integral reached mp, so it stands (M_J - mp) / (rho A_J) along n at the end of the
-    cycle, at most |Vn| DT1; "centroid" (Radioss, the default) puts it on the surface."""
+@pytest.mark.parametrize("placement", ["flux", "centroid"])
+def test_placement_puts_the_particle_where_it_has_run_since_the_flux_reached_mp(
+        monkeypatch, placement):
+    """placement = "flux" (the default, keyword comment 11): the particle entered the
+    centroid when the flux integral reached mp, so it stands (M_J - mp) / (rho A_J) along n
+    at the end of the cycle, at most |Vn| DT1; "centroid" (the OpenRadioss source) puts it
+    on the surface."""
     from radsph.boundaries.inout.inlet import InletCondition
 
-    assert InletCondition.placement == "flux"   # branch inlet-flux: the default under study
+    assert InletCondition.placement == "flux"
+    monkeypatch.setattr(InletCondition, "placement", placement)
     inout, state, nodes, areas = _setup(n_reserve=50)
     stack = [state.reserve.stack[0, state.reserve.count[0] - 1 - k] for k in range(6)]
     dt, rho, vn, mp = 1e-3, 1000.0, 2.0, 0.01
@@ -149,7 +156,7 @@ def test_flux_placement_puts_the_particle_where_it_has_run_since_the_flux_reache
     segs = inout.conditions[0].surface.segments
     for k, row in enumerate(stack):
         a = float(areas[k])
-        run = min((rho * a * vn * dt - mp) / (rho * a), vn * dt)
+        run = min((rho * a * vn * dt - mp) / (rho * a), vn * dt) if placement == "flux" else 0.0
         centre = nodes.x[segs[k]].mean(axis=0)
         assert state.x[row, :2] == pytest.approx(centre[:2])
         assert state.x[row, 2] == pytest.approx(run, rel=1e-12), k

@@ -65,12 +65,12 @@ def _set_zone_velocity(rows, d, n, vn, dist, flag, v, mass, zone, zone_normal, z
 class InletCondition(Condition):
     """/SPH/INOUT Ityp 1 (see module doc).
 
-    ``placement``: ``"centroid"`` (Radioss: the new particle at the segment centroid at
-    the end of the cycle) or ``"flux"`` (keyword comment 11 taken literally: the particle
-    enters the centroid at the time ``t*`` the flux integral reaches ``mp`` and has moved
+    ``placement``: ``"flux"`` (the default; keyword comment 11: the particle enters the
+    centroid at the time ``t*`` the flux integral reaches ``mp`` and has moved
     ``|Vn| (t - t*) = (M_J - mp) / (rho_in A_J)`` along its velocity by the end of the
-    cycle, at most ``|Vn| DT1``).  Branch inlet-flux: ``"flux"`` is the default under
-    study (validation/FINDINGS.md, OB-8, session 21).
+    cycle, at most ``|Vn| DT1``) or ``"centroid"`` (the OpenRadioss source: on the segment
+    centroid at the end of the cycle, up to ``|Vn| DT1`` behind its place;
+    docs/differences_from_radioss.md, validation/FINDINGS.md OB-8).
     """
 
     placement = "flux"
