@@ -164,7 +164,7 @@ def test_jet_on_rigid_plate_reaction_is_rho_q_v(tmp_path):
     (8 b/V).  At b/dx = 6 the mean sits some 4 % high (over 10-40 b/V: +4.0 % with the
     source's injection rule, +4.6 % with the documented one) and 5 b/V windows scatter
     from +1.5 % to +7 %, so a 10 b/V mean (this test until session 22) is a draw from
-    that spread; 6 % is two standard errors (about 0.6 % each) above the 30 b/V mean."""
+    that spread; the 30 b/V mean has a standard error of about 0.6 %."""
     b_over_v = 0.03 / 20.0   # jet_on_plate's b / V
     path = jet_on_plate(tmp_path, tstop=40.0 * b_over_v)
     sim, setup, t, rz, crossed = _run_jet(path)
@@ -174,7 +174,7 @@ def test_jet_on_rigid_plate_reaction_is_rho_q_v(tmp_path):
     assert sim.shell_dt.dt == np.inf  # rigid-body shells are switched off
     assert setup["b"] / setup["V"] == pytest.approx(b_over_v)
     force = _time_average(t, -rz, setup["tstop"] - 30.0 * b_over_v)
-    assert abs(force / setup["force"] - 1.0) < 0.06, (force, setup["force"])
+    assert abs(force / setup["force"] - 1.0) < 0.05, (force, setup["force"])
 
 
 def test_jet_goes_through_the_plate_without_contact(tmp_path):

@@ -58,11 +58,7 @@ def test_injection_count_is_floor_of_the_mass_flux_exactly():
     assert inout.accounting(state).n_active == sum(expected)
 
 
-def test_injected_particle_state(monkeypatch):
-    # the source's centroid rule puts the new particle on its segment's centroid (the
-    # documented default is tested in test_placement_puts_the_particle_where_...)
-    from radsph.boundaries.inout.inlet import InletCondition
-    monkeypatch.setattr(InletCondition, "placement", "centroid")
+def test_injected_particle_state(centroid_placement):
     inout, state, nodes, areas = _setup(n_reserve=50, energy=2.0e5)
     top = state.reserve.stack[0, state.reserve.count[0] - 1]
     second = state.reserve.stack[0, state.reserve.count[0] - 2]

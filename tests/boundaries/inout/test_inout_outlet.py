@@ -40,11 +40,7 @@ def _inlet_model(extra, n_reserve, x, h=0.06):
     return model, state, nodes
 
 
-def test_outlet_zone_and_switch_off_then_lifo_reuse_by_the_inlet(monkeypatch):
-    # the source's centroid rule puts the new particle on its segment's centroid (the
-    # documented default is tested in test_placement_puts_the_particle_where_...)
-    from radsph.boundaries.inout.inlet import InletCondition
-    monkeypatch.setattr(InletCondition, "placement", "centroid")
+def test_outlet_zone_and_switch_off_then_lifo_reuse_by_the_inlet(centroid_placement):
     x = _lattice(4)     # z = 0.05, 0.15, 0.25, 0.35: the top layer is in the outlet zone
     x = np.vstack([x, [[0.1, 0.1, 0.44]]])   # an isolated zone particle (row 36)
     model, state, nodes = _inlet_model([_outlet()], n_reserve=3, x=x)
