@@ -118,6 +118,14 @@ same run at 20 (shifting), 40 frames every 3.025 T, one per phase k/40, give dp/
 Pa/m (+1.8 %; ripple rms 4 Pa) where 41 frames every 4 T give -2749 (+14.5 %, 110 Pa).
 The frames are now taken every T (m + 1/n) (``frame_schedule``) and the runs end on the
 last of the n frames averaged.
+
+Session 23: one window of L/U is too short for the shifted scheme's dp/dx.  The same deck
+run for six windows (``python -m radsph.validation.window_scatter``) gives window values
+that scatter by 4.9 % (H/dx = 10) and 4.2 % (20) of the exact gradient, swinging with a
+period of about 2 L/U, so a single window's +9.9 % (10) or +5.5 % (20) is noise: the
+six-window means are +2.3 % and +2.1 % (validation/FINDINGS.md, OB-5).  The Radioss
+scheme's excess is a bias (+16.5 % at 20, window scatter 0.7 %).  Averaging several
+windows here would remake every OB-5 record, so the measure keeps one window for now.
 """
 
 from __future__ import annotations

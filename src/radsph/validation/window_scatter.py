@@ -1,0 +1,181 @@
+"""``python -m radsph.validation.window_scatter VARIANT RES``: how far does OB-5's dp/dx row
+move from one averaging window to the next?
+
+The report's dp/dx is the slope, over the developed window of the channel, of the pressure
+averaged over the frames of one flow-through time L/U (``ob5_poiseuille.measure``).  This
+tool runs the same OB-5 deck for ``--windows - 1`` more flow-through times (the run's end
+moved by whole windows of ``n_frames`` animation intervals, so that every window sees each
+phase of the injection once, as the report's does), and prints the report's estimator on
+each of the last ``--windows`` windows, their mean and their standard deviation.  The
+spread of the window values is the uncertainty of the report's single-window value; the
+mean over the windows is the steady gradient measured with ``sqrt(windows)`` less noise.
+
+``VARIANT`` is ``-`` (the Radioss scheme) or ``shift``; ``--analyze`` re-reads a finished
+run folder instead of running.  A diagnostic of validation/FINDINGS.md (OB-5, session 23).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import types
+from pathlib import Path
+
+import numpy as np
+
+from radsph.validation import metrics as mt
+from radsph.validation.cases import ob5_poiseuille as ob5
+
+
+class _LongerRun(types.SimpleNamespace):
+    """NumPy as ``ob5_poiseuille.build`` sees it, except that ``ceil`` (its one use: the
+    end time as a whole number of animation intervals) adds ``extra`` intervals."""
+
+    def __init__(self, extra: int):
+        super().__init__(extra=extra)
+
+    def __getattr__(self, name):
+        return getattr(np, name)
+
+    def ceil(self, value):
+        return np.ceil(value) + self.extra
+
+
+def build(resolution: int, variant, windows: int):
+    """OB-5's ``CaseBuilder`` with the run longer by ``windows - 1`` averaging windows
+    (``n_frames`` animation intervals each); everything else as the case writes it, the
+    reserve sized for the longer run."""
+    anim_dt, n_frames = ob5.frame_schedule(ob5.H / resolution,
+                                           ob5.build(resolution, variant).meta["L"] / ob5.U)
+    saved = ob5.np
+    ob5.np = _LongerRun((windows - 1) * n_frames)
+    try:
+        return ob5.build(resolution, variant)
+    finally:
+        ob5.np = saved
+
+
+def window_slopes(folder: Path, windows: int) -> list[dict]:
+    """The report's dp/dx [Pa/m] on each of the last ``windows`` windows of a run folder
+    (``case.json``, ``ROOT.pvd``): per window its end time, frame count and slope."""
+    setup = json.loads((folder / "case.json").read_text())
+    result = types.SimpleNamespace(out_dir=str(folder))
+    lo, hi = setup["window"]
+    dx, n, adt = setup["dx"], setup["n_frames"], setup["anim_dt"]
+    edges = np.arange(lo, hi + dx / 2, dx)
+    t_first = setup["tstop"] - windows * n * adt
+    frames = mt.animation_frames(result, t_first + 0.5 * adt, ("P", "ZONE"))
+    out = []
+    for k in range(windows):
+        t_end = t_first + (k + 1) * n * adt
+        sel = [fr for fr in frames if t_end - (n - 0.5) * adt <= fr["t"] < t_end + 0.5 * adt]
+        rows = [(fr, (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["ZONE"] == 0))
+                for fr in sel]
+        xc, pm = mt.binned_frame_mean(((fr["x"][r, 0], fr["P"][r]) for fr, r in rows), edges)
+        ok = np.isfinite(pm)
+        slope = float(np.polyfit(xc[ok], pm[ok], 1)[0]) if ok.sum() > 2 else np.nan
+        out.append(dict(t_end=t_end, frames=len(sel), dpdx=slope))
+    return out
+
+
+def frame_slopes(folder: Path) -> tuple[np.ndarray, np.ndarray]:
+    """``(t, slope)``: the window's pressure slope [Pa/m] of every single frame of a run
+    folder (the report's estimator on one frame)."""
+    setup = json.loads((folder / "case.json").read_text())
+    lo, hi = setup["window"]
+    dx = setup["dx"]
+    edges = np.arange(lo, hi + dx / 2, dx)
+    t, s = [], []
+    for fr in mt.animation_frames(types.SimpleNamespace(out_dir=str(folder)), 0.0, ("P", "ZONE")):
+        rows = (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["ZONE"] == 0)
+        xc, pm = mt.binned_frame_mean([(fr["x"][rows, 0], fr["P"][rows])], edges)
+        ok = np.isfinite(pm)
+        if ok.sum() > 2:
+            t.append(fr["t"])
+            s.append(float(np.polyfit(xc[ok], pm[ok], 1)[0]))
+    return np.asarray(t), np.asarray(s)
+
+
+def strongest_lines(t: np.ndarray, s: np.ndarray, count: int = 4,
+                    f_max: float = 24.0) -> list[tuple[float, float]]:
+    """``(frequency [Hz], amplitude)`` of the ``count`` largest peaks of the amplitude
+    spectrum ``|2/N sum (s - <s>) exp(-2 pi i f t)|`` of an unevenly sampled series, at
+    least ``1.5 / (t_max - t_min)`` apart (beyond the main lobe of the series' length)."""
+    f = np.linspace(0.05, f_max, 4000)
+    ds = s - s.mean()
+    amp = np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ ds) * 2.0 / len(t)
+    apart = 1.5 / max(float(t.max() - t.min()), 1e-30)
+    lines: list[tuple[float, float]] = []
+    for i in np.argsort(amp)[::-1]:
+        if all(abs(f[i] - g) > apart for g, _ in lines):
+            lines.append((float(f[i]), float(amp[i])))
+        if len(lines) == count:
+            break
+    return lines
+
+
+def summary(values: list[float], exact: float) -> str:
+    """Mean, standard deviation of one window and standard error of the mean, also as
+    fractions of ``|exact|``."""
+    v = np.asarray(values, float)
+    mean, std = float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else float("nan")
+    se = std / np.sqrt(v.size)
+    return (f"mean {mean:.0f} Pa/m ({mean / exact - 1:+.1%}), one window's std {std:.0f} "
+            f"({std / abs(exact):.1%}), std error of the mean {se:.0f} ({se / abs(exact):.1%})")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m radsph.validation.window_scatter",
+                                 description="OB-5 dp/dx over successive averaging windows")
+    ap.add_argument("variant", help="'-' (Radioss scheme) or 'shift'")
+    ap.add_argument("resolution", type=int, help="H/dx")
+    ap.add_argument("--windows", type=int, default=6, help="averaging windows (default 6)")
+    ap.add_argument("--work", type=Path, default=Path("validation/work/window_scatter"))
+    ap.add_argument("--analyze", action="store_true", help="read the finished run folder")
+    ap.add_argument("--series", action="store_true",
+                    help="also the one-window mean at every frame of the windows and the "
+                         "strongest lines of the single frames' slopes")
+    args = ap.parse_args(argv)
+    variant = None if args.variant == "-" else args.variant
+    if args.windows < 2:
+        print("--windows: expected at least 2", file=sys.stderr)
+        return 2
+    folder = args.work / f"OB-5_{args.variant if variant else 'base'}_{args.resolution}"
+    if not args.analyze:
+        import radsph
+
+        deck = build(args.resolution, variant, args.windows).write(folder)
+        result = radsph.run(str(deck), out=str(folder))
+        if int(getattr(result, "status", 0) or 0) != 0:
+            print(f"{folder}: the run stopped: {getattr(result, 'reason', '')}", file=sys.stderr)
+            return 1
+    if not (folder / "case.json").is_file():
+        print(f"{folder}: no case.json (run without --analyze first)", file=sys.stderr)
+        return 2
+    exact = ob5.reference()["dpdx"]
+    rows = window_slopes(folder, args.windows)
+    for k, w in enumerate(rows):
+        print(f"window {k + 1} (t <= {w['t_end']:.3f} s, {w['frames']} frames): "
+              f"dp/dx {w['dpdx']:.0f} Pa/m ({w['dpdx'] / exact - 1:+.1%})")
+    print(f"OB-5 {args.variant} H/dx = {args.resolution}, {args.windows} windows of L/U: "
+          + summary([w["dpdx"] for w in rows], exact))
+    if args.series:
+        setup = json.loads((folder / "case.json").read_text())
+        t, s = frame_slopes(folder)
+        n, adt = setup["n_frames"], setup["anim_dt"]
+        t_first = setup["tstop"] - args.windows * n * adt
+        inside = t > t_first + 0.5 * adt
+        # the mean of the n frames that end at each frame, for those that start inside
+        ends = t[n - 1:] > t_first + (n - 0.5) * adt
+        running = np.convolve(s, np.ones(n) / n, mode="valid")[ends]
+        err = running / exact - 1.0
+        print(f"one-window mean ending at each frame of the windows: {err.min():+.1%} to "
+              f"{err.max():+.1%}")
+        print("strongest lines of one frame's slope: " + ", ".join(
+            f"{f:.3f} Hz {a:.0f} Pa/m" for f, a in strongest_lines(t[inside], s[inside])))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
