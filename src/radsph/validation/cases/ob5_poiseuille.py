@@ -124,7 +124,7 @@ run for six windows (``python -m radsph.validation.window_scatter``) gives windo
 that scatter by 4.9 % (H/dx = 10) and 4.2 % (20) of the exact gradient, swinging with a
 period of about 2 L/U, so a single window's +9.9 % (10) or +5.5 % (20) is noise: the
 six-window means are +2.3 % and +2.1 % (validation/FINDINGS.md, OB-5).  The Radioss
-scheme's excess is a bias (+16.5 % at 20, window scatter 0.7 %).  Averaging several
+scheme's excess is a bias (+16.5 % at 20, window scatter 0.6 %).  Averaging several
 windows here would remake every OB-5 record, so the measure keeps one window for now.
 """
 
