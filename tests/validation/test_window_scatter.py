@@ -53,7 +53,8 @@ def test_each_window_gets_its_own_slope(tmp_path):
     setup["n_frames"] = 4   # fewer frames: the estimator is the same
     slopes = [-2400.0, -2600.0, -2300.0]
     _write_frames(tmp_path, setup, slopes)
-    rows = ws.window_slopes(tmp_path, 3)
+    setup, frames = ws.read_run(tmp_path, 3)
+    rows = ws.window_slopes(setup, frames, 3)
     assert [r["frames"] for r in rows] == [4, 4, 4]
     # the estimator fits the bin centres, not the particles' mean x: 0.1 % off here
     assert np.allclose([r["dpdx"] for r in rows], slopes, rtol=2e-3)

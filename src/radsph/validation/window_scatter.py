@@ -46,8 +46,7 @@ def build(resolution: int, variant, windows: int):
     """OB-5's ``CaseBuilder`` with the run longer by ``windows - 1`` averaging windows
     (``n_frames`` animation intervals each); everything else as the case writes it, the
     reserve sized for the longer run."""
-    anim_dt, n_frames = ob5.frame_schedule(ob5.H / resolution,
-                                           ob5.build(resolution, variant).meta["L"] / ob5.U)
+    n_frames = ob5.build(resolution, variant).meta["n_frames"]
     saved = ob5.np
     ob5.np = _LongerRun((windows - 1) * n_frames)
     try:
@@ -56,45 +55,56 @@ def build(resolution: int, variant, windows: int):
         ob5.np = saved
 
 
-def window_slopes(folder: Path, windows: int) -> list[dict]:
-    """The report's dp/dx [Pa/m] on each of the last ``windows`` windows of a run folder
-    (``case.json``, ``ROOT.pvd``): per window its end time, frame count and slope."""
+def read_run(folder: Path, windows: int) -> tuple[dict, list[dict]]:
+    """``case.json`` of a run folder and its animation frames (x, P, ZONE) of the last
+    ``windows`` windows."""
     setup = json.loads((folder / "case.json").read_text())
-    result = types.SimpleNamespace(out_dir=str(folder))
+    t_first = setup["tstop"] - windows * setup["n_frames"] * setup["anim_dt"]
+    frames = mt.animation_frames(types.SimpleNamespace(out_dir=str(folder)),
+                                 t_first + 0.5 * setup["anim_dt"], ("P", "ZONE"))
+    return setup, frames
+
+
+def slope(setup: dict, frames: list[dict]) -> float:
+    """The report's dp/dx estimator [Pa/m] on ``frames``: the slope of the frame mean of
+    the pressure in dx bins over the developed window, zone particles left out."""
     lo, hi = setup["window"]
-    dx, n, adt = setup["dx"], setup["n_frames"], setup["anim_dt"]
-    edges = np.arange(lo, hi + dx / 2, dx)
+    dx = setup["dx"]
+    samples = []
+    for fr in frames:
+        rows = (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["ZONE"] == 0)
+        samples.append((fr["x"][rows, 0], fr["P"][rows]))
+    xc, pm = mt.binned_frame_mean(samples, np.arange(lo, hi + dx / 2, dx))
+    ok = np.isfinite(pm)
+    return float(np.polyfit(xc[ok], pm[ok], 1)[0]) if ok.sum() > 2 else np.nan
+
+
+def window_slopes(setup: dict, frames: list[dict], windows: int) -> list[dict]:
+    """``slope`` on each of the last ``windows`` windows: per window its end time, frame
+    count and dp/dx."""
+    n, adt = setup["n_frames"], setup["anim_dt"]
     t_first = setup["tstop"] - windows * n * adt
-    frames = mt.animation_frames(result, t_first + 0.5 * adt, ("P", "ZONE"))
     out = []
     for k in range(windows):
         t_end = t_first + (k + 1) * n * adt
         sel = [fr for fr in frames if t_end - (n - 0.5) * adt <= fr["t"] < t_end + 0.5 * adt]
-        rows = [(fr, (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["ZONE"] == 0))
-                for fr in sel]
-        xc, pm = mt.binned_frame_mean(((fr["x"][r, 0], fr["P"][r]) for fr, r in rows), edges)
-        ok = np.isfinite(pm)
-        slope = float(np.polyfit(xc[ok], pm[ok], 1)[0]) if ok.sum() > 2 else np.nan
-        out.append(dict(t_end=t_end, frames=len(sel), dpdx=slope))
+        out.append(dict(t_end=t_end, frames=len(sel), dpdx=slope(setup, sel)))
     return out
 
 
-def frame_slopes(folder: Path) -> tuple[np.ndarray, np.ndarray]:
-    """``(t, slope)``: the window's pressure slope [Pa/m] of every single frame of a run
-    folder (the report's estimator on one frame)."""
-    setup = json.loads((folder / "case.json").read_text())
-    lo, hi = setup["window"]
-    dx = setup["dx"]
-    edges = np.arange(lo, hi + dx / 2, dx)
-    t, s = [], []
-    for fr in mt.animation_frames(types.SimpleNamespace(out_dir=str(folder)), 0.0, ("P", "ZONE")):
-        rows = (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["ZONE"] == 0)
-        xc, pm = mt.binned_frame_mean([(fr["x"][rows, 0], fr["P"][rows])], edges)
-        ok = np.isfinite(pm)
-        if ok.sum() > 2:
-            t.append(fr["t"])
-            s.append(float(np.polyfit(xc[ok], pm[ok], 1)[0]))
-    return np.asarray(t), np.asarray(s)
+def series_lines(setup: dict, frames: list[dict], exact: float) -> list[str]:
+    """The range of the one-window mean ending at each frame (those whose n frames are
+    all in ``frames``) and the strongest lines of the single frames' slopes."""
+    n = setup["n_frames"]
+    t = np.array([fr["t"] for fr in frames])
+    s = np.array([slope(setup, [fr]) for fr in frames])
+    ok = np.isfinite(s)
+    t, s = t[ok], s[ok]
+    err = np.convolve(s, np.ones(n) / n, mode="valid") / exact - 1.0
+    return [f"one-window mean ending at each frame of the windows: {err.min():+.1%} to "
+            f"{err.max():+.1%}",
+            "strongest lines of one frame's slope: " + ", ".join(
+                f"{f:.3f} Hz {a:.0f} Pa/m" for f, a in strongest_lines(t, s))]
 
 
 def strongest_lines(t: np.ndarray, s: np.ndarray, count: int = 4,
@@ -154,26 +164,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{folder}: no case.json (run without --analyze first)", file=sys.stderr)
         return 2
     exact = ob5.reference()["dpdx"]
-    rows = window_slopes(folder, args.windows)
+    setup, frames = read_run(folder, args.windows)
+    rows = window_slopes(setup, frames, args.windows)
     for k, w in enumerate(rows):
         print(f"window {k + 1} (t <= {w['t_end']:.3f} s, {w['frames']} frames): "
               f"dp/dx {w['dpdx']:.0f} Pa/m ({w['dpdx'] / exact - 1:+.1%})")
     print(f"OB-5 {args.variant} H/dx = {args.resolution}, {args.windows} windows of L/U: "
           + summary([w["dpdx"] for w in rows], exact))
     if args.series:
-        setup = json.loads((folder / "case.json").read_text())
-        t, s = frame_slopes(folder)
-        n, adt = setup["n_frames"], setup["anim_dt"]
-        t_first = setup["tstop"] - args.windows * n * adt
-        inside = t > t_first + 0.5 * adt
-        # the mean of the n frames that end at each frame, for those that start inside
-        ends = t[n - 1:] > t_first + (n - 0.5) * adt
-        running = np.convolve(s, np.ones(n) / n, mode="valid")[ends]
-        err = running / exact - 1.0
-        print(f"one-window mean ending at each frame of the windows: {err.min():+.1%} to "
-              f"{err.max():+.1%}")
-        print("strongest lines of one frame's slope: " + ", ".join(
-            f"{f:.3f} Hz {a:.0f} Pa/m" for f, a in strongest_lines(t[inside], s[inside])))
+        print("\n".join(series_lines(setup, frames, exact)))
     return 0
 
 

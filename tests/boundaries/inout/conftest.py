@@ -1,10 +1,9 @@
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(__file__))
-
-
 import pytest
+
+sys.path.insert(0, os.path.dirname(__file__))
 
 
 @pytest.fixture
