@@ -1,4 +1,5 @@
-"""OB-5 measures the steady profile and dp/dx as means over the frames of the last L/U.
+"""OB-5 measures the steady profile and dp/dx as means over the frames of the last
+``n_windows`` windows of L/U; dp/dx is the mean of the windows' slopes.
 
 One state of the weakly compressible channel carries the acoustic standing wave: at H/dx =
 10 and L = 6 H the window slope of the pressure swung by +-27,000 Pa/m about its mean
@@ -16,11 +17,12 @@ from radsph.output.anim import write_pvd
 from radsph.validation.cases import ob5_poiseuille as c
 
 
-def _frames(folder, meta, times, dpdx, amp, row_offset=0.0, sound=0.0):
+def _frames(folder, meta, times, dpdx, amp, row_offset=0.0, sound=0.0, steps=None):
     """Frames of the exact flow; ``row_offset``: the particles moved that many dx in z
     towards the centre line (rows off their slab centres, as next to a wall); ``sound``:
     the amplitude [Pa] of the wave the inlet radiates at its injection period dx/U, of
-    wavelength (c0 + U) dx/U, running downstream."""
+    wavelength (c0 + U) dx/U, running downstream; ``steps``: a slope added per averaging
+    window."""
     x = c.build(10).all_nodes()[:meta["n_particles"]].copy()
     x[:, 2] += np.where(x[:, 2] < 0.5 * c.H, 1.0, -1.0) * row_offset * meta["dx"]
     entries = []
@@ -29,12 +31,14 @@ def _frames(folder, meta, times, dpdx, amp, row_offset=0.0, sound=0.0):
         v = np.zeros_like(x)
         v[:, 0] = c.profile(x[:, 2])
         slope = dpdx + amp * np.sin(2.0 * np.pi * t / period)
+        if steps is not None:
+            slope += steps[c.window_of(t, meta)]
         p = slope * (x[:, 0] - meta["L"])
         if sound:
             lam = (c.C0 + c.U) * meta["dx"] / c.U
             mid = 0.5 * sum(meta["window"])
             p += sound * np.sin(2 * np.pi * ((x[:, 0] - mid) / lam - t * c.U / meta["dx"]))
-        if t < meta["tstop"] - meta["t_avg"]:  # before the averaging window: not steady
+        if t < meta["tstop"] - c.averaged_time(meta):  # before the windows: not steady
             v[:, 0] = c.U
             p[:] = 1e6 * x[:, 0]
         name = f"ROOT_{k + 1:04d}.vtu"
@@ -59,23 +63,48 @@ def _result(folder, meta, final_slope):
     return SimpleNamespace(state=st, th={"time": np.array([0.0])}, out_dir=folder)
 
 
-def test_dpdx_and_profile_are_means_over_the_last_flow_through(tmp_path):
-    meta = c.build(10).meta
+@pytest.mark.parametrize("windows", [1, None])
+def test_dpdx_and_profile_are_means_over_the_last_windows(tmp_path, windows):
+    meta = c.build(10, windows=windows).meta
     assert (meta["anim_dt"], meta["n_frames"]) == c.frame_schedule(meta["dx"], meta["L"] / c.U)
     assert meta["t_avg"] == meta["n_frames"] * meta["anim_dt"]
+    assert meta["n_windows"] == (windows or c.WINDOWS[10])
     ref = c.reference(meta)
     times = np.arange(0.0, meta["tstop"] + 1e-9, meta["anim_dt"])
     _frames(tmp_path, meta, times, ref["dpdx"], amp=27000.0)
     res = _result(tmp_path, meta, final_slope=ref["dpdx"] + 27000.0)
     m = c.measure(res, meta)
-    used = times[-meta["n_frames"]:]
-    assert m["n_frames"] == meta["n_frames"]
+    n_used = meta["n_windows"] * meta["n_frames"]
+    used = times[-n_used:]
+    assert m["n_frames"] == n_used
     period = 2.0 * meta["L"] / c.C0
     expected = ref["dpdx"] + 27000.0 * np.mean(np.sin(2.0 * np.pi * used / period))
     assert abs(m["dpdx"] - expected) < 1e-6 * abs(expected)  # the mean of the frame slopes
     assert m["profile_l2"] < 1e-12  # the exact profile at the particles' positions
     rows = {r.quantity: r for r in c.compare(m, ref)}
-    assert "frames" in rows["dp/dx"].note
+    assert "frames" in rows["profile L2 error"].note
+
+
+def test_each_window_has_its_own_slope_and_dpdx_is_their_mean(tmp_path):
+    """Six windows whose slopes differ by a step each: the windows' values are those
+    slopes, dp/dx their mean, and the row's note lists them with their scatter; a
+    deck of one window is the case's previous measure (the H/dx = 40 runs)."""
+    meta = c.build(10).meta
+    ref = c.reference(meta)
+    steps = np.array([240.0, -120.0, 48.0, 60.0, -240.0, 120.0])
+    times = np.arange(0.0, meta["tstop"] + 1e-9, meta["anim_dt"])
+    _frames(tmp_path, meta, times, ref["dpdx"], amp=0.0, steps=steps)
+    m = c.measure(_result(tmp_path, meta, final_slope=ref["dpdx"]), meta)
+    assert np.allclose(m["dpdx_windows"], ref["dpdx"] + steps, rtol=1e-9)
+    assert abs(m["dpdx"] - (ref["dpdx"] + steps.mean())) < 1e-6
+    row = {r.quantity: r for r in c.compare(m, ref)}["dp/dx"]
+    assert row.note.startswith("mean of 6 windows of L/U (-10.0% / +5.0% / -2.0% / -2.5% / "
+                               "+10.0% / -5.0%)")
+    std = np.std(steps, ddof=1) / 2400.0
+    assert f"one window's std {std:.1%}, std error of the mean {std / np.sqrt(6):.1%}" in row.note
+    assert [c.window_of(t, meta) for t in times[-meta["n_frames"] - 1:-meta["n_frames"] + 1]] \
+        == [4, 5]
+    assert c.build(40, "shift").meta["n_windows"] == 1
 
 
 @pytest.mark.parametrize("resolution", [10, 12, 20, 40])
@@ -99,8 +128,8 @@ def test_the_sound_of_the_injection_averages_out(tmp_path):
     """The inlet's sound (150 Pa, one wavelength (c0 + U) dx/U) in the frames: their mean
     gives the exact dp/dx.  The same wave in frames a whole number of injection periods
     apart (every 4 T, the schedule until session 16 at H/dx = 20) stands still and moves
-    the slope by far more than the 3 % tolerance."""
-    meta = c.build(10).meta
+    the slope by far more than the 3 % tolerance (one averaging window)."""
+    meta = c.build(10, windows=1).meta
     ref = c.reference(meta)
     times = np.arange(0.0, meta["tstop"] + 1e-9, meta["anim_dt"])
     _frames(tmp_path, meta, times, ref["dpdx"], amp=0.0, sound=150.0)

@@ -29,28 +29,18 @@ KNOWN_FAILING_ROWS: dict[str, dict[str, str]] = {
     "OB-3-3c-200": {"p* plateau": "+3.4 % behind the supersonic inflow: the scheme's "
                                    "first-order time error in the shock (issue 7)"},
     "OB-5-base-10": {
-        "profile L2 error": "0.075 at the particles' positions (0.067 at the slab "
+        "profile L2 error": "0.063 at the particles' positions (0.065 at the slab "
                             "centres) with h = 1.3 dx: the Radioss scheme keeps a "
                             "near-wall velocity excess; tolerance stated for H/dx = "
                             "40 (issue 7)",
-        "dp/dx": "+51 % with the documented injection time (+14 % with the source's "
-                 "centroid rule; -15 % to +26 % between decks that differ by rounding): "
-                 "the Radioss scheme's near-wall velocity excess, and the acoustic "
-                 "standing wave in the window 1.1 H long (issue 7)",
-        "mass rate outlet": "0.2 % to 0.7 % off with rounding-level changes of the solver: "
-                            "the outlet rate swings between 1.96 and 2.10 over 0.2 s windows "
-                            "while the inlet gives 1.993-1.998, so its mean over the 0.6 s "
-                            "window of the default run is not resolved to 0.5 % (issue 7)"},
+        "dp/dx": "+38 %, the mean of six windows of L/U that scatter by 16 % (+16 % to "
+                 "+57 %): the Radioss scheme's near-wall velocity excess, a bias that "
+                 "halves from H/dx = 20 to 40 (validation/FINDINGS.md, OB-5; issue 7)"},
     "C-2-base-20": {q: "surge front 12-17 % ahead of the experiment: a constant time lag "
                        "of 0.30 in T built up while the experiment's gate opens, front "
                        "speed within 1.6 % (issue 3)"
                     for q in ("max rel. error of Z for T <= 3", "Z at T = 1", "Z at T = 2",
                               "Z at T = 3")},
-    "OB-5-shift-10": {
-        "dp/dx": "+9.9 % with the documented injection time (+1.6 % with the source's "
-                 "centroid rule): one frame's slope scatters by 4,800-6,800 Pa/m in the "
-                 "window 1.1 H long, so the 59-frame mean is uncertain by some 30 % "
-                 "(validation/FINDINGS.md, OB-5); issue 7"},
 }
 # Cases whose run does not complete today (solver stop); the test is an expected failure.
 KNOWN_RUN_FAILURES: dict[str, str] = {}

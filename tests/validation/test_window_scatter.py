@@ -10,10 +10,9 @@ from radsph.validation import window_scatter as ws
 from radsph.validation.cases import ob5_poiseuille as ob5
 
 
-def test_longer_run_adds_whole_windows_and_leaves_the_case_module_as_it_was():
-    base = ob5.build(10, "shift").meta
+def test_longer_run_adds_whole_windows():
+    base = ob5.build(10, "shift", windows=1).meta
     longer = ws.build(10, "shift", 3).meta
-    assert ob5.np is np
     span = base["n_frames"] * base["anim_dt"]
     assert abs(longer["tstop"] - (base["tstop"] + 2 * span)) < 1e-9 * base["tstop"]
     for key in ("anim_dt", "n_frames", "t_avg", "window", "dx", "L"):

@@ -3,9 +3,10 @@ move from one averaging window to the next?
 
 The report's dp/dx is the slope, over the developed window of the channel, of the pressure
 averaged over the frames of one flow-through time L/U (``ob5_poiseuille.measure``).  This
-tool runs the same OB-5 deck for ``--windows - 1`` more flow-through times (the run's end
+tool runs the same OB-5 deck for ``--windows`` windows after the warm-up (the run's end
 moved by whole windows of ``n_frames`` animation intervals, so that every window sees each
-phase of the injection once, as the report's does), and prints the report's estimator on
+phase of the injection once, as the report's do; since session 24 the case itself averages
+``ob5_poiseuille.WINDOWS``), and prints the report's estimator on
 each of the last ``--windows`` windows, their mean and their standard deviation.  The
 spread of the window values is the uncertainty of the report's single-window value; the
 mean over the windows is the steady gradient measured with ``sqrt(windows)`` less noise.
@@ -28,31 +29,10 @@ from radsph.validation import metrics as mt
 from radsph.validation.cases import ob5_poiseuille as ob5
 
 
-class _LongerRun(types.SimpleNamespace):
-    """NumPy as ``ob5_poiseuille.build`` sees it, except that ``ceil`` (its one use: the
-    end time as a whole number of animation intervals) adds ``extra`` intervals."""
-
-    def __init__(self, extra: int):
-        super().__init__(extra=extra)
-
-    def __getattr__(self, name):
-        return getattr(np, name)
-
-    def ceil(self, value):
-        return np.ceil(value) + self.extra
-
-
 def build(resolution: int, variant, windows: int):
-    """OB-5's ``CaseBuilder`` with the run longer by ``windows - 1`` averaging windows
-    (``n_frames`` animation intervals each); everything else as the case writes it, the
-    reserve sized for the longer run."""
-    n_frames = ob5.build(resolution, variant).meta["n_frames"]
-    saved = ob5.np
-    ob5.np = _LongerRun((windows - 1) * n_frames)
-    try:
-        return ob5.build(resolution, variant)
-    finally:
-        ob5.np = saved
+    """OB-5's ``CaseBuilder`` run for ``windows`` averaging windows (``n_frames`` animation
+    intervals each) after the warm-up, the reserve sized for that run."""
+    return ob5.build(resolution, variant, windows=windows)
 
 
 def read_run(folder: Path, windows: int) -> tuple[dict, list[dict]]:
@@ -66,17 +46,14 @@ def read_run(folder: Path, windows: int) -> tuple[dict, list[dict]]:
 
 
 def slope(setup: dict, frames: list[dict]) -> float:
-    """The report's dp/dx estimator [Pa/m] on ``frames``: the slope of the frame mean of
-    the pressure in dx bins over the developed window, zone particles left out."""
+    """The report's dp/dx estimator [Pa/m] on ``frames`` (``ob5_poiseuille.pressure_slope``):
+    the slope of the frame mean of the pressure in dx bins over the developed window, zone
+    particles left out."""
     lo, hi = setup["window"]
-    dx = setup["dx"]
-    samples = []
-    for fr in frames:
-        rows = (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["ZONE"] == 0)
-        samples.append((fr["x"][rows, 0], fr["P"][rows]))
-    xc, pm = mt.binned_frame_mean(samples, np.arange(lo, hi + dx / 2, dx))
-    ok = np.isfinite(pm)
-    return float(np.polyfit(xc[ok], pm[ok], 1)[0]) if ok.sum() > 2 else np.nan
+    window = [(dict(x=fr["x"], p=fr["P"]),
+               (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["ZONE"] == 0))
+              for fr in frames]
+    return ob5.pressure_slope(window, setup["dx"], lo, hi)
 
 
 def window_slopes(setup: dict, frames: list[dict], windows: int) -> list[dict]:

@@ -6,7 +6,8 @@ rho0), OUT-p with p = 0 at x = L, fluid initially at U everywhere.  Re = U H / n
 (nu = 2e-3; the README allows 50 to 100): the Durst et al. entrance length is then
 L_e = H (0.631 / (1 + 0.044 Re) + 0.0442 Re) = 2.41 H, so the developed window
 [1.2 L_e + 0.5 H, L - 1.5 H] fits a channel of L = 6 H (default, H/dx = 10) and 8 H (--long,
-H/dx = 12 and 20).  Run for two (default) or three (--long) flow-through times.
+H/dx = 12 and 20).  Run for two (default) or three (--long) flow-through times, then
+``WINDOWS`` - 1 more over which the steady quantities are averaged.
 
 Reference (exact, developed flow): u(z) = 6 U (z/H)(1 - z/H), dp/dx = -12 mu U / H^2
 (-2400 Pa/m here), mass rate rho0 U A at every section.  The measured profile is the
@@ -124,8 +125,13 @@ run for six windows (``python -m radsph.validation.window_scatter``) gives windo
 that scatter by 4.9 % (H/dx = 10) and 4.2 % (20) of the exact gradient, swinging with a
 period of about 2 L/U, so a single window's +9.9 % (10) or +5.5 % (20) is noise: the
 six-window means are +2.3 % and +2.1 % (validation/FINDINGS.md, OB-5).  The Radioss
-scheme's excess is a bias (+16.5 % at 20, window scatter 0.6 %).  Averaging several
-windows here would remake every OB-5 record, so the measure keeps one window for now.
+scheme's excess is a bias (+16.5 % at 20, window scatter 0.6 %).
+
+Session 24: the runs at H/dx = 10, 12 and 20 go on for ``WINDOWS`` = 6 windows of L/U
+after the warm-up; dp/dx is the mean of the six windows' slopes, its note gives each
+window's value and their scatter, and the profile and mass rates are means over the six
+windows.  At 40 the run keeps one window (its scatter was 0.4 % in the Radioss scheme, and
+six windows would take some 4 h per run on the 2-core machine).
 """
 
 from __future__ import annotations
@@ -171,6 +177,10 @@ TOLERANCE = {"profile L2 error": 0.02, "dp/dx": 0.03, "mass rate": 0.005}
 # about 5 times (L/U / 40 against 2 L/c0 = 0.13 L/U) and the mean spans 7.5 periods; their
 # phases against the injection period are spread evenly (``frame_schedule``)
 FRAMES_PER_FLOW_THROUGH = 40
+# averaging windows of L/U after the warm-up, per H/dx: one window's dp/dx scatters by 4-5 %
+# at 10 and 20 in the shifted scheme, with a period of about 2 L/U (session 23), so three
+# periods are averaged; 40: one window (scatter 0.4 %, Radioss scheme)
+WINDOWS = {10: 6, 12: 6, 20: 6, 40: 1}
 
 
 def frame_schedule(dx: float, t_flow: float) -> tuple[float, int]:
@@ -187,15 +197,20 @@ def entrance_length() -> float:
     return H * (0.631 / (1 + 0.044 * RE) + 0.0442 * RE)
 
 
-def build(resolution: int, variant=None) -> CaseBuilder:
+def build(resolution: int, variant=None, windows: int | None = None) -> CaseBuilder:
+    """The deck at H/dx = ``resolution``; ``windows`` (default ``WINDOWS``) averaging
+    windows of L/U follow the warm-up of two (default) or three (--long) L/U."""
+    windows = WINDOWS.get(resolution, 1) if windows is None else int(windows)
     dx = H / resolution
     h = H_OVER_DX * dx if H_OVER_DX else h_of(dx)
     nz = resolution
     long = resolution > RESOLUTIONS["default"][-1]
     L = (8.0 if long else 6.0) * H
     anim_dt, n_frames = frame_schedule(dx, L / U)
-    # the last of the n frames at the end of the run (the end a whole number of intervals)
-    tstop = np.ceil((3.0 if long else 2.0) * L / U / anim_dt) * anim_dt
+    # the last of the n frames at the end of the run (the end a whole number of intervals),
+    # then windows - 1 more windows of n intervals
+    tstop = (np.ceil((3.0 if long else 2.0) * L / U / anim_dt)
+             + (windows - 1) * n_frames) * anim_dt
     mp = RHO0 * dx**3
     shifted = variant == "shift"
     title = f"{TITLE}, H/dx = {resolution}" + (f", /SPH/SHIFT A = {SHIFT_A:g}" if shifted else "")
@@ -232,7 +247,7 @@ def build(resolution: int, variant=None) -> CaseBuilder:
     t_avg = n_frames * anim_dt
     b.finish(tstop, dt_th=max(dt, tstop / 2000), dt_est=dt,
              anim_dt=anim_dt, dx=dx, h=h, c0=C0, L=L, H=H, nu=NU, window=window,
-             t_avg=t_avg, n_frames=n_frames, area=H * NY * dx, sections=sections,
+             t_avg=t_avg, n_frames=n_frames, n_windows=windows, area=H * NY * dx, sections=sections,
              outlet=out)
     return b
 
@@ -254,25 +269,51 @@ def reference(setup: dict | None = None) -> dict:
 
 
 def window_frames(result, setup: dict) -> list[tuple[dict, np.ndarray]]:
-    """``(frame, rows)`` per averaged frame (``_frames``): ``rows`` marks its particles in
-    the developed window, outside the inlet and outlet zones, where the profile and dp/dx
-    are measured."""
+    """``(frame, rows)`` per averaged frame of every window (``_frames``): ``rows`` marks
+    its particles in the developed window, outside the inlet and outlet zones, where the
+    profile and dp/dx are measured."""
     lo, hi = setup["window"]
     return [(fr, (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["zone"] == 0))
             for fr in _frames(result, setup)]
 
 
 def _frames(result, setup: dict) -> list[dict]:
-    """Particle fields (x, u, p, zone) of the last ``n_frames`` animation frames (those after
-    ``tstop - t_avg``: ``frame_schedule``), or of the final state when the run left no
-    frames."""
-    start = setup["tstop"] - setup["t_avg"] + 0.5 * setup["anim_dt"]
+    """Particle fields (x, u, p, zone) of the animation frames of the last ``n_windows``
+    windows (those after ``tstop - n_windows t_avg``: ``frame_schedule``), or of the final
+    state when the run left no frames."""
+    start = setup["tstop"] - averaged_time(setup) + 0.5 * setup["anim_dt"]
     frames = [dict(t=fr["t"], x=fr["x"], u=fr["VEL"][:, 0], p=fr["P"], zone=fr["ZONE"])
               for fr in mt.animation_frames(result, start, ("VEL", "P", "ZONE"))]
     if not frames and getattr(result, "state", None) is not None:
         f = mt.active_fields(result.state)
         frames.append(dict(t=np.nan, x=f["x"], u=f["v"][:, 0], p=f["p"], zone=f["zone"]))
     return frames
+
+
+def averaged_time(setup: dict) -> float:
+    """[s] the time the measure averages over, ``n_windows`` windows of ``t_avg``."""
+    return setup.get("n_windows", 1) * setup["t_avg"]
+
+
+def window_of(t: float, setup: dict) -> int:
+    """The averaging window (0 the first) of a frame at time ``t`` [s]: window k holds the
+    frames k n + 1 to (k + 1) n after ``tstop - n_windows t_avg``; the final state (t NaN)
+    is window 0."""
+    n_win = setup.get("n_windows", 1)
+    if n_win == 1 or not np.isfinite(t):
+        return 0
+    first = setup["tstop"] - averaged_time(setup)
+    j = int(round((t - first) / setup["anim_dt"]))
+    return min(max((j - 1) // setup["n_frames"], 0), n_win - 1)
+
+
+def pressure_slope(window, dx: float, lo: float, hi: float) -> float:
+    """dp/dx [Pa/m] of ``(frame, rows)`` pairs: the slope of the least-squares line through
+    the frame mean of the pressure in bins of width ``dx`` over [lo, hi]."""
+    xe = np.arange(lo, hi + dx / 2, dx)
+    xc, pm = mt.binned_frame_mean(((fr["x"][k, 0], fr["p"][k]) for fr, k in window), xe)
+    okp = np.isfinite(pm)
+    return float(np.polyfit(xc[okp], pm[okp], 1)[0]) if okp.sum() > 2 else np.nan
 
 
 def profile_errors(frames, height: float, n_slabs: int, exact) -> dict:
@@ -304,13 +345,14 @@ def profile_errors(frames, height: float, n_slabs: int, exact) -> dict:
 
 
 def measure(result, setup: dict) -> dict:
+    """Profile errors and u_c over the frames of every window; dp/dx the mean of the
+    slopes of the windows that have frames (``dpdx_windows``; one window or the final
+    state: its slope); mass rates over all windows."""
     lo, hi = setup["window"]
     dx = setup["dx"]
-    xe = np.arange(lo, hi + dx / 2, dx)
     window = window_frames(result, setup)
     e = profile_errors([(fr["x"][k, 2], fr["u"][k]) for fr, k in window], H,
                        int(round(H / dx)), profile)
-    xc, pm = mt.binned_frame_mean(((fr["x"][k, 0], fr["p"][k]) for fr, k in window), xe)
     ok = e["ok"]
     out: dict = dict(curves={"u(z)": dict(x=e["z"], y=e["u"], xlabel="z [m]",
                                           ylabel="u [m/s]")},
@@ -318,28 +360,48 @@ def measure(result, setup: dict) -> dict:
     out["profile_l2"] = e["own_position"]
     out["profile_l2_slab_centre"] = e["slab_centre"]
     out["u_c"] = float(np.interp(0.5 * H, e["z"][ok], e["u"][ok])) if ok.any() else np.nan
-    okp = np.isfinite(pm)
-    out["dpdx"] = float(np.polyfit(xc[okp], pm[okp], 1)[0]) if okp.sum() > 2 else np.nan
+    groups = [g for g in ([w for w in window if window_of(w[0]["t"], setup) == k]
+                          for k in range(setup.get("n_windows", 1))) if g]
+    if len(groups) > 1:
+        out["dpdx_windows"] = [pressure_slope(g, dx, lo, hi) for g in groups]
+        out["dpdx"] = float(np.mean(out["dpdx_windows"]))
+    else:  # one window, or the final state
+        out["dpdx"] = pressure_slope(window, dx, lo, hi)
     th = result.th
     t = mt.th_time(th)
     flows = mt.th_columns(th, "SPH_FLOW", setup["th"]["SPH_FLOW"], "FLOW")
-    t0 = setup["tstop"] - setup["t_avg"]
+    t0 = setup["tstop"] - averaged_time(setup)
     out["rates"] = {k: mt.slope(t, flows[int(i)], t0, setup["tstop"])
                     for k, i in list(setup["sections"].items()) + [("outlet", setup["outlet"])]
                     if int(i) in flows}
     return out
 
 
+def window_note(values, exact: float) -> str:
+    """The windows' dp/dx as errors against ``exact``, with one window's standard deviation
+    and the standard error of their mean (fractions of ``|exact|``)."""
+    v = np.asarray(values, float)
+    std = float(v.std(ddof=1)) / abs(exact)
+    each = " / ".join(f"{x / exact - 1:+.1%}" for x in v)
+    return (f"mean of {v.size} windows of L/U ({each}); one window's std {std:.1%}, "
+            f"std error of the mean {std / np.sqrt(v.size):.1%}")
+
+
 def compare(measured: dict, ref: dict) -> list[mt.Row]:
     n = measured.get("n_frames", 1)
-    avg = (f"mean of {n} frames over the last L/U, every phase of the injection"
-           if n > 1 else "final state")
+    slopes = measured.get("dpdx_windows")
+    if slopes:
+        avg = f"mean of {n} frames over the last {len(slopes)} L/U, every phase of the injection"
+        avg_dpdx = window_note(slopes, ref["dpdx"])
+    else:
+        avg = avg_dpdx = (f"mean of {n} frames over the last L/U, every phase of the injection"
+                          if n > 1 else "final state")
     rows = [mt.norm_row("profile L2 error", measured["profile_l2"],
                         TOLERANCE["profile L2 error"],
                         f"tolerance stated at H/dx = 40; exact u at each particle's z; "
                         f"{avg} (at the slab centres: {measured['profile_l2_slab_centre']:.4f})"),
             mt.rel_row("centreline u_c", ref["u_c"], measured["u_c"], np.nan),
-            mt.rel_row("dp/dx", ref["dpdx"], measured["dpdx"], TOLERANCE["dp/dx"], avg)]
+            mt.rel_row("dp/dx", ref["dpdx"], measured["dpdx"], TOLERANCE["dp/dx"], avg_dpdx)]
     rows[1].passed, rows[1].note = True, "reported only"
     for k, rate in measured["rates"].items():
         rows.append(mt.rel_row(f"mass rate {k}", ref["mdot"], rate, TOLERANCE["mass rate"]))
