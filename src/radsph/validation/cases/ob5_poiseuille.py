@@ -179,7 +179,8 @@ TOLERANCE = {"profile L2 error": 0.02, "dp/dx": 0.03, "mass rate": 0.005}
 FRAMES_PER_FLOW_THROUGH = 40
 # averaging windows of L/U after the warm-up, per H/dx: one window's dp/dx scatters by 4-5 %
 # at 10 and 20 in the shifted scheme, with a period of about 2 L/U (session 23), so three
-# periods are averaged; 40: one window (scatter 0.4 %, Radioss scheme)
+# periods are averaged; 40: one window (scatter 0.4 % in the Radioss scheme; -0.3 % and
+# +2.4 % in the first two windows of the shifted scheme, session 24)
 WINDOWS = {10: 6, 12: 6, 20: 6, 40: 1}
 
 
