@@ -12,7 +12,7 @@ from radsph.validation.cases import ob5_poiseuille as ob5
 
 def test_longer_run_adds_whole_windows():
     base = ob5.build(10, "shift", windows=1).meta
-    longer = ws.build(10, "shift", 3).meta
+    longer = ob5.build(10, "shift", windows=3).meta
     span = base["n_frames"] * base["anim_dt"]
     assert abs(longer["tstop"] - (base["tstop"] + 2 * span)) < 1e-9 * base["tstop"]
     for key in ("anim_dt", "n_frames", "t_avg", "window", "dx", "L"):
@@ -38,7 +38,8 @@ def _write_frames(folder, setup, slopes):
             p = np.append(500.0 + s * x, 1e9)
             name = f"ROOT_{len(entries):04d}.vtu"
             meshio.write(folder / name, meshio.Mesh(pts, [("vertex", np.arange(len(pts))[:, None])],
-                                                     point_data={"P": p, "ZONE": zone}))
+                                                     point_data={"P": p, "ZONE": zone,
+                                                                 "VEL": np.zeros_like(pts)}))
             entries.append(f'<DataSet timestep="{float(t)!r}" group="" part="0" file="{name}" />')
     (folder / "ROOT.pvd").write_text(
         '<?xml version="1.0"?><VTKFile type="Collection"><Collection>'
@@ -50,10 +51,11 @@ def test_each_window_gets_its_own_slope(tmp_path):
     setup = {k: v for k, v in ob5.build(10, None).meta.items()
              if k in ("window", "dx", "n_frames", "anim_dt", "tstop")}
     setup["n_frames"] = 4   # fewer frames: the estimator is the same
+    setup["t_avg"] = setup["n_frames"] * setup["anim_dt"]
     slopes = [-2400.0, -2600.0, -2300.0]
     _write_frames(tmp_path, setup, slopes)
     setup, frames = ws.read_run(tmp_path, 3)
-    rows = ws.window_slopes(setup, frames, 3)
+    rows = ws.window_slopes(setup, frames)
     assert [r["frames"] for r in rows] == [4, 4, 4]
     # the estimator fits the bin centres, not the particles' mean x: 0.1 % off here
     assert np.allclose([r["dpdx"] for r in rows], slopes, rtol=2e-3)

@@ -25,56 +25,39 @@ from pathlib import Path
 
 import numpy as np
 
-from radsph.validation import metrics as mt
 from radsph.validation.cases import ob5_poiseuille as ob5
 
 
-def build(resolution: int, variant, windows: int):
-    """OB-5's ``CaseBuilder`` run for ``windows`` averaging windows (``n_frames`` animation
-    intervals each) after the warm-up, the reserve sized for that run."""
-    return ob5.build(resolution, variant, windows=windows)
+def read_run(folder: Path, windows: int) -> tuple[dict, list[tuple[dict, np.ndarray]]]:
+    """``case.json`` of a run folder, as for a case of ``windows`` averaging windows, and
+    the ``(frame, rows)`` pairs of those windows (``ob5_poiseuille.window_frames``)."""
+    setup = dict(json.loads((folder / "case.json").read_text()), n_windows=windows)
+    return setup, ob5.window_frames(types.SimpleNamespace(out_dir=str(folder)), setup)
 
 
-def read_run(folder: Path, windows: int) -> tuple[dict, list[dict]]:
-    """``case.json`` of a run folder and its animation frames (x, P, ZONE) of the last
-    ``windows`` windows."""
-    setup = json.loads((folder / "case.json").read_text())
-    t_first = setup["tstop"] - windows * setup["n_frames"] * setup["anim_dt"]
-    frames = mt.animation_frames(types.SimpleNamespace(out_dir=str(folder)),
-                                 t_first + 0.5 * setup["anim_dt"], ("P", "ZONE"))
-    return setup, frames
+def slope(setup: dict, window) -> float:
+    """The report's dp/dx estimator [Pa/m] on ``(frame, rows)`` pairs
+    (``ob5_poiseuille.pressure_slope``)."""
+    return ob5.pressure_slope(window, setup["dx"], *setup["window"])
 
 
-def slope(setup: dict, frames: list[dict]) -> float:
-    """The report's dp/dx estimator [Pa/m] on ``frames`` (``ob5_poiseuille.pressure_slope``):
-    the slope of the frame mean of the pressure in dx bins over the developed window, zone
-    particles left out."""
-    lo, hi = setup["window"]
-    window = [(dict(x=fr["x"], p=fr["P"]),
-               (fr["x"][:, 0] > lo) & (fr["x"][:, 0] < hi) & (fr["ZONE"] == 0))
-              for fr in frames]
-    return ob5.pressure_slope(window, setup["dx"], lo, hi)
+def window_slopes(setup: dict, window) -> list[dict]:
+    """``slope`` on each of the ``n_windows`` windows (``ob5_poiseuille.window_groups``):
+    per window its end time, frame count and dp/dx."""
+    span = setup["n_frames"] * setup["anim_dt"]
+    n_win = setup["n_windows"]
+    return [dict(t_end=setup["tstop"] - (n_win - 1 - k) * span, frames=len(g),
+                 dpdx=slope(setup, g))
+            for k, g in enumerate(ob5.window_groups(window, setup))]
 
 
-def window_slopes(setup: dict, frames: list[dict], windows: int) -> list[dict]:
-    """``slope`` on each of the last ``windows`` windows: per window its end time, frame
-    count and dp/dx."""
-    n, adt = setup["n_frames"], setup["anim_dt"]
-    t_first = setup["tstop"] - windows * n * adt
-    out = []
-    for k in range(windows):
-        t_end = t_first + (k + 1) * n * adt
-        sel = [fr for fr in frames if t_end - (n - 0.5) * adt <= fr["t"] < t_end + 0.5 * adt]
-        out.append(dict(t_end=t_end, frames=len(sel), dpdx=slope(setup, sel)))
-    return out
-
-
-def series_lines(setup: dict, frames: list[dict], exact: float) -> list[str]:
+def series_lines(setup: dict, frames, exact: float) -> list[str]:
     """The range of the one-window mean ending at each frame (those whose n frames are
-    all in ``frames``) and the strongest lines of the single frames' slopes."""
+    all in ``frames``, the ``(frame, rows)`` pairs of ``read_run``) and the strongest lines
+    of the single frames' slopes."""
     n = setup["n_frames"]
-    t = np.array([fr["t"] for fr in frames])
-    s = np.array([slope(setup, [fr]) for fr in frames])
+    t = np.array([fr["t"] for fr, _ in frames])
+    s = np.array([slope(setup, [pair]) for pair in frames])
     ok = np.isfinite(s)
     t, s = t[ok], s[ok]
     err = np.convolve(s, np.ones(n) / n, mode="valid") / exact - 1.0
@@ -132,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
     if not args.analyze:
         import radsph
 
-        deck = build(args.resolution, variant, args.windows).write(folder)
+        deck = ob5.build(args.resolution, variant, windows=args.windows).write(folder)
         result = radsph.run(str(deck), out=str(folder))
         if int(getattr(result, "status", 0) or 0) != 0:
             print(f"{folder}: the run stopped: {getattr(result, 'reason', '')}", file=sys.stderr)
@@ -142,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     exact = ob5.reference()["dpdx"]
     setup, frames = read_run(folder, args.windows)
-    rows = window_slopes(setup, frames, args.windows)
+    rows = window_slopes(setup, frames)
     for k, w in enumerate(rows):
         print(f"window {k + 1} (t <= {w['t_end']:.3f} s, {w['frames']} frames): "
               f"dp/dx {w['dpdx']:.0f} Pa/m ({w['dpdx'] / exact - 1:+.1%})")

@@ -308,6 +308,15 @@ def window_of(t: float, setup: dict) -> int:
     return min(max((j - 1) // setup["n_frames"], 0), n_win - 1)
 
 
+def window_groups(window, setup: dict) -> list[list]:
+    """The ``(frame, rows)`` pairs of ``window_frames`` split by averaging window
+    (``window_of``), one list per window, the first window first (a list may be empty)."""
+    groups: list[list] = [[] for _ in range(setup.get("n_windows", 1))]
+    for pair in window:
+        groups[window_of(pair[0]["t"], setup)].append(pair)
+    return groups
+
+
 def pressure_slope(window, dx: float, lo: float, hi: float) -> float:
     """dp/dx [Pa/m] of ``(frame, rows)`` pairs: the slope of the least-squares line through
     the frame mean of the pressure in bins of width ``dx`` over [lo, hi]."""
@@ -361,8 +370,7 @@ def measure(result, setup: dict) -> dict:
     out["profile_l2"] = e["own_position"]
     out["profile_l2_slab_centre"] = e["slab_centre"]
     out["u_c"] = float(np.interp(0.5 * H, e["z"][ok], e["u"][ok])) if ok.any() else np.nan
-    groups = [g for g in ([w for w in window if window_of(w[0]["t"], setup) == k]
-                          for k in range(setup.get("n_windows", 1))) if g]
+    groups = [g for g in window_groups(window, setup) if g]
     if len(groups) > 1:
         out["dpdx_windows"] = [pressure_slope(g, dx, lo, hi) for g in groups]
         out["dpdx"] = float(np.mean(out["dpdx_windows"]))
